@@ -25,6 +25,10 @@
  * same number without the cancellation of 1 - tanh, exactly 0 far beyond theta_0, 1 far before. */
 double field_cutoff(double theta, double theta0);
 
+/* d field_cutoff / d theta = -4 theta f (1 - f), without the cancellation of 1 - f (exactly 0 far
+ * before theta_0, where 1 - f underflows). */
+double field_cutoff_prime(double theta, double theta0);
+
 /* sin(theta) and cos(theta) times field_cutoff (eq. stiff_trig). */
 void field_trig_cut(double theta, double theta0, double *sin_cut, double *cos_cut);
 

@@ -97,10 +97,12 @@ struct species_pt {
   void (*columns)(const struct pt_mode *m, int is, const double *y, double *out);
 
   /* -- added for the vector field; may be NULL -- */
-  /* Metric-shear term of the Einstein 0i equation, k^2 eta' - (3/2) k^2 sigma_par eta = (3/2) a^2
-   * (rho+p) theta (the VFDM paper's eq. einstein_0i_synch): the species returns its
-   * (3/2) sigma_par eta (1/Mpc), which the driver adds to eta'. Reads m->mt.eta only. */
-  double (*eta_prime_shear)(const struct pt_mode *m, int is);
+  /* The species' terms of eta' (1/Mpc) in the Einstein 0i equation, for a species that carries a
+   * metric shear: k^2 eta' - (3/2) k^2 sigma_par eta = (3/2) a^2 (rho+p) theta (the VFDM paper's eq.
+   * einstein_0i_synch) gives (3/2) a^2 (rho+p) theta / k^2 + (3/2) sigma_par eta, computed together
+   * because the two cancel outside the horizon. NULL: (3/2) a^2 (rho+p) theta / k^2 from `fluid`.
+   * May use m->mt like `fluid`. */
+  double (*eta_prime)(const struct pt_mode *m, int is, const double *y);
   /* 1 when the species' initial conditions are valid at m->tau (e.g. a field must not oscillate
    * yet); modes start at the latest time where every species and the driver agree. */
   int (*can_start)(const struct pt_mode *m, int is);

@@ -23,6 +23,11 @@ double field_cutoff(double theta, double theta0) {
   return logistic_2x(theta * theta - theta0 * theta0);
 }
 
+double field_cutoff_prime(double theta, double theta0) {
+  double x = theta * theta - theta0 * theta0;
+  return -4. * theta * logistic_2x(x) * logistic_2x(-x);
+}
+
 void field_trig_cut(double theta, double theta0, double *sin_cut, double *cos_cut) {
   double f = field_cutoff(theta, theta0); /* eq. stiff_trig */
   if (f == 0.) {

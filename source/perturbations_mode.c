@@ -78,35 +78,36 @@ static int set_time(struct pt_mode_workspace *w, double tau, vf_err *err) {
   return VF_OK;
 }
 
-/* Sum of the species' stress-energy perturbations (the fluids may read m->mt). */
-static void sum_fluids(const struct pt_mode_workspace *w, const double *y, struct pt_fluid *tot) {
+/* Sum of the species' stress-energy perturbations (the fluids may read m->mt), and eta' of the 0i
+ * equation (species_pt.eta_prime). */
+static void sum_fluids(const struct pt_mode_workspace *w, const double *y, struct pt_fluid *tot, double *eta_prime) {
   const struct background *ba = w->ba;
+  const struct pt_mode *m = &w->m;
   *tot = (struct pt_fluid){0, 0, 0, 0};
+  *eta_prime = 0;
   for (int s = 0; s < ba->n_species; s++) {
     const struct species_pt *spt = ba->type[s]->pt;
     if (spt == NULL) continue;
+    const double *ys = y + w->pt->offset[s];
     struct pt_fluid f;
-    spt->fluid(&w->m, s, y + w->pt->offset[s], &f);
+    spt->fluid(m, s, ys, &f);
     tot->delta_rho += f.delta_rho;
     tot->delta_p += f.delta_p;
     tot->rho_plus_p_theta += f.rho_plus_p_theta;
     tot->rho_plus_p_shear += f.rho_plus_p_shear;
+    *eta_prime += spt->eta_prime != NULL ? spt->eta_prime(m, s, ys) : 1.5 * m->bg.a * m->bg.a * f.rho_plus_p_theta / m->k2;
   }
 }
 
 /* Einstein equations in the synchronous gauge, MB95 eqs. 21a-d with (8 pi G/3) rho:
- *   h' = 2 (k^2 eta + (3/2) a^2 delta_rho) / conf_H,   eta' = (3/2) a^2 (rho+p) theta / k^2,
+ *   h' = 2 (k^2 eta + (3/2) a^2 delta_rho) / conf_H,   eta' = (3/2) a^2 (rho+p) theta / k^2
+ *   (+ (3/2) sigma_par eta in a Bianchi I background, the VFDM paper's eq. einstein_0i_synch),
  *   h'' = -2 conf_H h' + 2 k^2 eta - 9 a^2 delta_p,
  *   alpha = (h' + 6 eta') / (2 k^2),   alpha' = -2 conf_H alpha + eta - (9/2) a^2 (rho+p) sigma / k^2. */
-static void einstein(struct pt_mode *m, const struct pt_fluid *tot) {
+static void einstein(struct pt_mode *m, const struct pt_fluid *tot, double eta_prime) {
   double a2 = m->bg.a * m->bg.a, H = m->bg.conf_H;
   m->mt.h_prime = 2. * (m->k2 * m->mt.eta + 1.5 * a2 * tot->delta_rho) / H;
-  m->mt.eta_prime = 1.5 * a2 * tot->rho_plus_p_theta / m->k2;
-  /* metric shear of a Bianchi I background (VFDM paper, eq. einstein_0i_synch): + (3/2) sigma_par eta */
-  for (int s = 0; s < m->ba->n_species; s++) {
-    const struct species_pt *spt = m->ba->type[s]->pt;
-    if (spt != NULL && spt->eta_prime_shear != NULL) m->mt.eta_prime += spt->eta_prime_shear(m, s);
-  }
+  m->mt.eta_prime = eta_prime;
   m->mt.k2_alpha = 0.5 * (m->mt.h_prime + 6. * m->mt.eta_prime);
   m->mt.alpha_prime = -2. * H * m->mt.k2_alpha / m->k2 + m->mt.eta - 4.5 * a2 * tot->rho_plus_p_shear / m->k2;
   m->mt.h_prime_prime = -2. * H * m->mt.h_prime + 2. * m->k2 * m->mt.eta - 9. * a2 * tot->delta_p;
@@ -119,11 +120,12 @@ static void metric(struct pt_mode_workspace *w, const double *y, struct pt_fluid
   struct pt_mode *m = &w->m;
   m->mt = (struct pt_metric){0};
   m->mt.eta = y[w->pt->index_eta];
-  sum_fluids(w, y, tot);
-  einstein(m, tot);
+  double eta_prime;
+  sum_fluids(w, y, tot, &eta_prime);
+  einstein(m, tot, eta_prime);
   if (m->ap.tca || m->ap.rsa || m->ap.species || m->ap.species_early) {
-    sum_fluids(w, y, tot);
-    einstein(m, tot);
+    sum_fluids(w, y, tot, &eta_prime);
+    einstein(m, tot, eta_prime);
   }
 }
 

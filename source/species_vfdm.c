@@ -3,8 +3,8 @@
  * Background variables, integrated in N = ln a:
  *   theta     the angle of the polar variables (Sec. II.B), w_A = cos(theta)/3;
  *   ln rho_A  the logarithm of the field's density ((8 pi G/3) rho, Mpc^-2);
- *   sigma_A   the metric shear along the field, sigma^i_j = (3/2) sigma_A (A_i A_j - gamma_ij/3),
- *             in 1/Mpc (conformal time).
+ *   Sigma_A   sigma_A + 2 a rho_A s g / m (below), where sigma_A is the metric shear along the field,
+ *             sigma^i_j = (3/2) sigma_A (A_i A_j - gamma_ij/3), in 1/Mpc (conformal time).
  * The paper's system, eq. background_system_of_eqs, is
  *   theta'   = sin(theta) + y
  *   Omega_A' = 3 (w_T - w_A) Omega_A
@@ -17,7 +17,20 @@
  * a function of this species' variables alone (two fields and CDM can be mixed), and y is 2m/H
  * exactly. The fourth line is eq. metric_shear_eq projected on the field's direction,
  * sigma_A' = -2 sigma_A - 12 a^2 p_A / H_conf, which is the paper's form with
- * Omega_A = a^2 rho_A / H_conf^2 (rho_A over the critical density, shear included).
+ * Omega_A = a^2 rho_A / H_conf^2 (rho_A over the critical density, shear included). With the first
+ * two lines it gives, for Sigma_A = sigma_A + 2 a rho_A s g / m (s, c: sin, cos through the cut-off
+ * f of eq. stiff_trig, so that 3 w_A = c and ds/dtheta = c + f' sin(theta); g(theta) a switch from
+ * 1 to 0, vfdm_shear_switch),
+ *   Sigma_A' = -2 Sigma_A + (2 a rho_A / m) [c y (g - 1) + (f' sin(theta) g + s g') (s + y)].
+ * While g = 1 and f' = 0 this is Sigma_A' = -2 Sigma_A: sigma_A = -2 a rho_A s / m exactly (every
+ * other solution decays as a^-2). That is what the perturbations need: the field's momentum outside
+ * the horizon puts (9/4)(2 a rho_A s / m) eta (cos^2 gamma_k - 1/3) into eta', cancelled by the shear
+ * term (3/2) sigma_par eta down to the Sigma_A term (vfdm_pt_eta_prime). Integrating sigma_A left that
+ * difference as the integration and interpolation noise of two large numbers, ~1e-10 of each, which
+ * was the largest term of eta' for k below ~1e-3 1/Mpc and cost ~2000 steps per mode. g goes to 0
+ * between 0.8 and 0.9 theta_0, over one or two oscillations, before the cut-off (where 2 a rho_A s / m
+ * drops to 0 within a tenth of one, too fast for the splines of the background): from there
+ * Sigma_A = sigma_A.
  *
  * In the Friedmann equation, eq. modified_friedmann, H_conf^2 = sigma^2/6 + a^2 rho_T with
  * sigma^2 = (3/2) sigma_A^2, i.e. H^2 = sum rho + rho_shear with rho_shear = sigma_A^2 / (4 a^2)
@@ -30,8 +43,9 @@
  * stiff fluid: sigma_A ∝ a^-2, rho_shear ∝ a^-6.)
  *
  * Initial conditions (Sec. II.A.1), radiation era at a_ini: theta = y = 2m/H << 1 (eq.
- * early_time_solution), sigma_A on its attractor sigma_A = -4 H_conf Omega_A (the solution that
- * starts from sigma_A = 0, no anisotropy, at any earlier time: that start decays as a_start/a), and
+ * early_time_solution), the shear on its attractor Sigma_A = 0, sigma_A = -2 a rho_A s / m
+ * = -4 H_conf Omega_A (1 + O(theta^2)) (the solution that starts from sigma_A = 0, no anisotropy, at
+ * any earlier time: that start decays as (a_start/a)^2), and
  * rho_A = e^p Omega_A0 H0^2 a_osc / a^4, the density of eq. omega_initial_condition times e^p, p
  * tuned by the background's shooting until Omega_A today is the input.
  *
@@ -95,7 +109,7 @@
 #define VFDM_QSA_THETA_SQUARED_PAST_CUTOFF 20.
 
 enum vfdm_geometry { VFDM_BIANCHI, VFDM_FRW };
-enum { VFDM_THETA, VFDM_LN_RHO, VFDM_SIGMA_A, VFDM_N_VARS };
+enum { VFDM_THETA, VFDM_LN_RHO, VFDM_SIGMA_RES, VFDM_N_VARS }; /* VFDM_SIGMA_RES: Sigma_A above */
 
 struct vfdm {
   /* input (defaults in vfdm_read) */
@@ -215,15 +229,13 @@ static int vfdm_bg_init(void *data, const struct background *ba, double loga, do
    * as a density, rho_A,ini = Omega_A,ini rho_r(a) = Omega_A0 H0^2 a_osc / a^4 */
   double rho_A = exp(self->ln_rho_ini_factor) * self->Omega0 * ba->H0 * ba->H0 * a_osc / pow(a, 4);
   double rho = field_rho_analytic(ba, loga) + rho_A;
-  /* The shear on its radiation-era attractor. With sigma_A = s H_conf, Omega_A^c = rho_A / H^2 and
-   * H_conf'/H_conf = -1 - Omega_sigma (eq. friedman_1), the fourth line of eq.
-   * background_system_of_eqs reads s' = -(1 - Omega_sigma) s - 4 Omega_A^c, whose fixed point is
-   * s = -4 Omega_A^c / (1 - Omega_sigma) = -4 rho_A / rho_T, i.e. sigma_A = -4 H_conf Omega_A with
-   * Omega_A = rho_A / rho_T; then Omega_sigma = s^2/4 and H^2 = rho_T / (1 - Omega_sigma) (eq.
-   * modified_friedmann). This is the solution that starts from sigma_A = 0 (no anisotropy) at any
-   * earlier time: such a start decays as a_start/a. */
-  double s = self->geometry == VFDM_BIANCHI ? -4. * rho_A / rho : 0.;
-  double Omega_sigma = s * s / 4.;
+  /* The shear on its attractor, Sigma_A = 0: sigma_A = -2 a rho_A sin(theta)/m = -4 a rho_A / H at
+   * theta = 2m/H << 1, so Omega_sigma = sigma_A^2 / (4 a^2 H^2) = q^2 (1 - Omega_sigma)^2 with
+   * q = 2 rho_A / rho_T and H^2 = rho_T / (1 - Omega_sigma) (eq. modified_friedmann): sqrt(Omega_sigma)
+   * solves q x^2 + x - q = 0. */
+  double q = self->geometry == VFDM_BIANCHI ? 2. * rho_A / rho : 0.;
+  double sqrt_Os = q > 0 ? 2. * q / (1. + sqrt(1. + 4. * q * q)) : 0.;
+  double Omega_sigma = sqrt_Os * sqrt_Os;
   VF_CHECK(err, Omega_sigma <= VFDM_OMEGA_SIGMA_MAX,
            "the metric shear of a vector field of mass %g eV with Omega_vf = %g is not a perturbation: "
            "Omega_sigma = %.3g before the field oscillates (the paper's equations need Omega_sigma << 1; "
@@ -236,8 +248,32 @@ static int vfdm_bg_init(void *data, const struct background *ba, double loga, do
            "earlier (a_ini_over_a_today_default)", self->m_eV, a, theta);
   y[VFDM_THETA] = theta;
   y[VFDM_LN_RHO] = log(rho_A);
-  y[VFDM_SIGMA_A] = s * a * H; /* s H_conf */
+  y[VFDM_SIGMA_RES] = 0.;
   return VF_OK;
+}
+
+/* The switch g of Sigma_A (top of this file) and dg/dtheta: 1 until 0.8 theta_0, 0 from 0.9 theta_0
+ * (where the cut-off f is still 1 - e^-(0.38 theta_0^2)), a quintic smoothstep in between. */
+static void vfdm_shear_switch(const struct vfdm *self, double theta, double *g, double *g_theta) {
+  double lo = 0.8 * self->theta_cutoff, width = 0.1 * self->theta_cutoff, t = (theta - lo) / width;
+  if (t <= 0.) {
+    *g = 1.;
+    *g_theta = 0.;
+  } else if (t >= 1.) {
+    *g = *g_theta = 0.;
+  } else {
+    *g = 1. - t * t * t * (10. + t * (6. * t - 15.));
+    *g_theta = -30. * t * t * (1. - t) * (1. - t) / width;
+  }
+}
+
+/* sigma_A from the variables: Sigma_A - 2 a rho_A s g / m in Bianchi I, 0 for frw */
+static double vfdm_sigma_A(const struct vfdm *self, double a, const double *y) {
+  if (self->geometry == VFDM_FRW) return 0.;
+  double s, c, g, g_theta;
+  field_trig_cut(y[VFDM_THETA], self->theta_cutoff, &s, &c);
+  vfdm_shear_switch(self, y[VFDM_THETA], &g, &g_theta);
+  return y[VFDM_SIGMA_RES] - 2. * a * exp(y[VFDM_LN_RHO]) * s * g / self->m;
 }
 
 /* w_A = cos(theta)/3 with the cut-off of eq. stiff_trig */
@@ -254,7 +290,7 @@ static void vfdm_bg_rho_p(const void *data, const struct background *ba, double 
   *rho = exp(y[VFDM_LN_RHO]);
   *p = vfdm_w(self, y[VFDM_THETA]) * *rho;
   /* eq. modified_friedmann: H_conf^2 = sigma^2/6 + a^2 rho_T, sigma^2 = (3/2) sigma_A^2 */
-  double sigma_A = y[VFDM_SIGMA_A];
+  double sigma_A = vfdm_sigma_A(self, exp(loga), y);
   *rho_shear = sigma_A * sigma_A / 4. * exp(-2. * loga);
   *p_shear = *rho_shear; /* reproduces eq. friedman_1 (derivation at the top of this file) */
 }
@@ -274,14 +310,19 @@ static int vfdm_bg_derivs(const void *data, const struct background *ba, double 
   dydN[VFDM_THETA] = s + y_m;
   /* second line, as the continuity equation of the field */
   dydN[VFDM_LN_RHO] = -3. * (1. + w_A);
-  /* fourth line: eq. metric_shear_eq along A, sigma_A' = -2 sigma_A - 12 a^2 p_A / H_conf */
-  if (self->geometry == VFDM_FRW)
-    dydN[VFDM_SIGMA_A] = 0.;
-  else
-    dydN[VFDM_SIGMA_A] = -2. * y[VFDM_SIGMA_A] - 12. * a * w_A * exp(y[VFDM_LN_RHO]) / H;
-  VF_CHECK(err, isfinite(dydN[VFDM_THETA]) && isfinite(dydN[VFDM_LN_RHO]) && isfinite(dydN[VFDM_SIGMA_A]),
-           "vector field: non-finite derivative at a = %g (theta = %g, ln rho = %g, sigma_A = %g, H = %g)",
-           a, theta, y[VFDM_LN_RHO], y[VFDM_SIGMA_A], H);
+  /* fourth line: eq. metric_shear_eq along A, sigma_A' = -2 sigma_A - 12 a^2 p_A / H_conf, for
+   * Sigma_A (derivation at the top of this file) */
+  if (self->geometry == VFDM_FRW) {
+    dydN[VFDM_SIGMA_RES] = 0.;
+  } else {
+    double g, g_theta, f_prime = field_cutoff_prime(theta, self->theta_cutoff);
+    vfdm_shear_switch(self, theta, &g, &g_theta);
+    dydN[VFDM_SIGMA_RES] = -2. * y[VFDM_SIGMA_RES] + 2. * a * exp(y[VFDM_LN_RHO]) / self->m *
+                                                         (c * y_m * (g - 1.) + (f_prime * sin(theta) * g + s * g_theta) * (s + y_m));
+  }
+  VF_CHECK(err, isfinite(dydN[VFDM_THETA]) && isfinite(dydN[VFDM_LN_RHO]) && isfinite(dydN[VFDM_SIGMA_RES]),
+           "vector field: non-finite derivative at a = %g (theta = %g, ln rho = %g, Sigma_A = %g, H = %g)",
+           a, theta, y[VFDM_LN_RHO], y[VFDM_SIGMA_RES], H);
   return VF_OK;
 }
 
@@ -335,7 +376,7 @@ static double vfdm_column_at(const void *data, const struct background *ba, cons
   case VC_OMEGA: return rho / pt->rho_tot; /* Omega_A = rho_A / rho_T, shear excluded */
   case VC_THETA: return y[VFDM_THETA];
   case VC_Y: return 2. * self->m / pt->H;
-  case VC_SIGMA_A: return y[VFDM_SIGMA_A];
+  case VC_SIGMA_A: return vfdm_sigma_A(self, pt->a, y);
   case VC_OMEGA_SIGMA: return rho_shear / (pt->H * pt->H); /* sigma_A^2 / (4 H_conf^2) */
   default: return NAN;
   }
@@ -429,8 +470,16 @@ static int vfdm_summary(void *data, const struct background *ba, vf_err *err) {
 /* The four variables of eq. second_change_of_variables: longitudinal (L) and transverse (T)
  * polarisations of delta A relative to k. */
 enum { VFDM_DELTA_L0, VFDM_DELTA_L1, VFDM_DELTA_T0, VFDM_DELTA_T1, VFDM_N_PT_VARS };
-static const char *const vfdm_pt_var_names[VFDM_N_PT_VARS] = {"delta0L_vf", "delta1L_vf", "delta0T_vf",
-                                                               "delta1T_vf"};
+/* The state holds u_L0 = delta_L0 + 4 eta (4 kappa + y)/y and u_T0 = delta_T0 + 2 eta in place of
+ * delta_L0 and delta_T0 (same indices). Outside the horizon delta_L0 -> -4 eta (1 + 4 kappa/y) and
+ * delta_T0 -> -2 eta, and the fluid variables (eq. delta_rho and after) are differences of these
+ * O(eta) to O(eta kappa/y) terms, cancelling to O((k tau)^2 eta): the integration error of delta_L0,
+ * relative to itself, became a much larger relative error of delta rho_A, theta_A and the shear,
+ * fed into h', eta' and the neutrino shear. In u_L0, u_T0 the eta terms cancel analytically
+ * (vfdm_pt_fluid, vfdm_pt_derivs); u_L0 and u_T0 are O((k tau)^2 eta) themselves. */
+enum { VFDM_U_L0 = VFDM_DELTA_L0, VFDM_U_T0 = VFDM_DELTA_T0 };
+static const char *const vfdm_pt_var_names[VFDM_N_PT_VARS] = {"delta0L_vf+4eta(1+4kappa/y)", "delta1L_vf",
+                                                               "delta0T_vf+2eta", "delta1T_vf"};
 
 /* The background of the field as the perturbation equations use it, at the mode's time. */
 struct vfdm_pt_background {
@@ -440,7 +489,8 @@ struct vfdm_pt_background {
   double kappa;                  /* k^2 / (2 m a H_conf) */
   double four_kappa_y;           /* 4 kappa + y */
   double cos2_g, sin2_g;         /* cos^2(gamma_k), sin^2(gamma_k) */
-  double sigma_A;                /* 1/Mpc */
+  double D_over_y;               /* (4 kappa + y) / y */
+  double sigma_A_plus;           /* sigma_A + 2 a rho_A sin(theta) / m (from Sigma_A), 1/Mpc */
 };
 
 static void vfdm_pt_background_at(const struct pt_mode *m, int is, struct vfdm_pt_background *b) {
@@ -452,9 +502,12 @@ static void vfdm_pt_background_at(const struct pt_mode *m, int is, struct vfdm_p
   b->y = 2. * ma / m->bg.conf_H;
   b->kappa = m->k2 / (2. * ma * m->bg.conf_H);
   b->four_kappa_y = 4. * b->kappa + b->y;
+  b->D_over_y = 1. + 4. * b->kappa / b->y;
   b->cos2_g = m->cos_gamma * m->cos_gamma;
   b->sin2_g = 1. - b->cos2_g;
-  b->sigma_A = var[VFDM_SIGMA_A];
+  double g, g_theta;
+  vfdm_shear_switch(self, var[VFDM_THETA], &g, &g_theta);
+  b->sigma_A_plus = var[VFDM_SIGMA_RES] + (g < 1. ? 2. * m->bg.a * b->rho * b->sin_t * (1. - g) / self->m : 0.);
 }
 
 static int vfdm_pt_n_vars(const struct pt_precision *pr) {
@@ -478,7 +531,7 @@ static int vfdm_pt_is_early(const struct pt_mode *m, int is) {
   return (m->ap.species_early >> is) & 1u;
 }
 
-static void vfdm_pt_attractor(double kappa, double y, double alpha_R, double eta_0, double *v);
+static void vfdm_pt_attractor(double kappa, double y, double alpha_R, double kt2, double eta, double *v);
 static void vfdm_pt_attractor_now(const struct pt_mode *m, const struct vfdm_pt_background *b, double *v);
 
 /* The quasi-static approximation. Past the cut-off sin(theta) = cos(theta) = 0 and eqs.
@@ -508,16 +561,29 @@ static void vfdm_pt_quasi_static(const struct pt_mode *m, const struct vfdm_pt_b
   v[VFDM_DELTA_T1] = -src_T / (2. * w);
 }
 
-/* The four variables now: the state, or the quasi-static values */
+/* The four variables now in the state's form (u_L0, delta_L1, u_T0, delta_T1): the state, the
+ * attractor, or the quasi-static values */
 static const double *vfdm_pt_vars(const struct pt_mode *m, int is, const struct vfdm_pt_background *b,
                                   const double *v, double *buf) {
-  if (vfdm_pt_is_early(m, is))
+  if (vfdm_pt_is_early(m, is)) {
     vfdm_pt_attractor_now(m, b, buf);
-  else if (vfdm_pt_is_quasi_static(m, is))
+  } else if (vfdm_pt_is_quasi_static(m, is)) {
     vfdm_pt_quasi_static(m, b, buf);
-  else
+    buf[VFDM_U_L0] += 4. * m->mt.eta * b->D_over_y;
+    buf[VFDM_U_T0] += 2. * m->mt.eta;
+  } else {
     return v;
+  }
   return buf;
+}
+
+/* The paper's four variables from the state's form */
+static void vfdm_pt_paper_vars(const struct pt_mode *m, const struct vfdm_pt_background *b, const double *u,
+                               double *v) {
+  v[VFDM_DELTA_L0] = u[VFDM_U_L0] - 4. * m->mt.eta * b->D_over_y;
+  v[VFDM_DELTA_L1] = u[VFDM_DELTA_L1];
+  v[VFDM_DELTA_T0] = u[VFDM_U_T0] - 2. * m->mt.eta;
+  v[VFDM_DELTA_T1] = u[VFDM_DELTA_T1];
 }
 
 static double vfdm_pt_approx_time(const struct pt_mode *m, int is) {
@@ -562,10 +628,13 @@ static int vfdm_pt_can_start(const struct pt_mode *m, int is) {
  * for (1 + 4 alpha_R) kappa y eta_0 / 2. The series gives, at gamma_k = 0 ... pi/2,
  * delta_A = [(1 + 3 cos^2 gamma_k)/2 + alpha_R (1 - 3 cos^2 gamma_k)] (k tau)^2 eta_0 (synchronous
  * gauge), not delta_gamma = -(k tau)^2 eta_0 / 3: the paper's "delta_A = delta_gamma at leading
- * order" holds for the zeroth order (both vanish) and in the Newtonian gauge. */
-static void vfdm_pt_attractor(double kappa, double y, double alpha_R, double eta_0, double *v) {
-  const double k = kappa, k2 = k * k, k4 = k2 * k2, a = alpha_R;
-  v[VFDM_DELTA_L0] = -16. * k / y - 4. * (2. * k2 + 1.) +
+ * order" holds for the zeroth order (both vanish) and in the Newtonian gauge.
+ * Returned in the state's form for the mode's eta = eta_0 (1 - (alpha_R/2) (k tau)^2): the terms
+ * -16 kappa/y - 4 of delta_L0 and -2 of delta_T0 cancel against 4 eta (1 + 4 kappa/y) and 2 eta,
+ * which leaves -2 alpha_R (k tau)^2 (1 + 4 kappa/y) and -alpha_R (k tau)^2. */
+static void vfdm_pt_attractor(double kappa, double y, double alpha_R, double kt2, double eta, double *v) {
+  const double k = kappa, k2 = k * k, k4 = k2 * k2, a = alpha_R, eta_0 = eta / (1. - 0.5 * a * kt2);
+  v[VFDM_U_L0] = -8. * k2 - 2. * a * kt2 * (1. + 4. * k / y) +
                      y * (2. * k * (k2 + 3.) +
                           y * (-k2 * (4. * a + k2 - 1.) / 9. +
                                y * (k * (8. * a * k2 + 400. * a + 2. * k4 - 181. * k2 - 658.) / 720. -
@@ -573,7 +642,7 @@ static void vfdm_pt_attractor(double kappa, double y, double alpha_R, double eta
   v[VFDM_DELTA_L1] = 16. * k + y * y * (k * (40. * a - 20. * k2 - 73.) / 30. +
                                         y * (2. * k2 * (4. * a + k2 - 1.) / 45. -
                                              y * k * (8. * a * k2 + 352. * a + 2. * k4 - 157. * k2 - 580.) / 1680.));
-  v[VFDM_DELTA_T0] = -2. + y * (k * (4. * a + 1.) / 2. +
+  v[VFDM_U_T0] = -a * kt2 + y * (k * (4. * a + 1.) / 2. +
                                 y * (-k2 * (4. * a + 1.) / 24. +
                                      y * (k * (4. * a * k2 - 200. * a + k2 - 38.) / 720. -
                                           y * k2 * (4. * a * k2 - 1016. * a + k2 - 242.) / 40320.)));
@@ -587,13 +656,13 @@ static double vfdm_alpha_R(double fn) {
   return (5. + 4. * fn) / (6. * (15. + 4. * fn));
 }
 
-/* The attractor for the mode's eta now (m->mt.eta), eta_0 = eta / (1 - (alpha_R/2) k^2 tau^2) */
+/* The attractor for the mode's eta now (m->mt.eta) */
 static void vfdm_pt_attractor_now(const struct pt_mode *m, const struct vfdm_pt_background *b, double *v) {
   double rho_r = 0;
   for (int s = 0; s < m->ba->n_species; s++)
     if (m->ba->type[s]->kind == SPECIES_RADIATION) rho_r += m->bg.rho[s];
-  double alpha_R = vfdm_alpha_R(m->bg.rho_ur / rho_r), kt = m->k * m->tau;
-  vfdm_pt_attractor(b->kappa, b->y, alpha_R, m->mt.eta / (1. - 0.5 * alpha_R * kt * kt), v);
+  double kt = m->k * m->tau;
+  vfdm_pt_attractor(b->kappa, b->y, vfdm_alpha_R(m->bg.rho_ur / rho_r), kt * kt, m->mt.eta, v);
 }
 
 /* Adiabatic initial conditions (Sec. III.C): the attractor above, with eta_0 from the eta of the
@@ -603,8 +672,8 @@ static int vfdm_pt_initial(const struct pt_mode *m, int is, const struct pt_adia
   (void)err;
   struct vfdm_pt_background b;
   vfdm_pt_background_at(m, is, &b);
-  double alpha_R = vfdm_alpha_R(ic->frac_nu), kt = m->k * m->tau;
-  vfdm_pt_attractor(b.kappa, b.y, alpha_R, ic->eta / (1. - 0.5 * alpha_R * kt * kt), v);
+  double kt = m->k * m->tau;
+  vfdm_pt_attractor(b.kappa, b.y, vfdm_alpha_R(ic->frac_nu), kt * kt, ic->eta, v);
   return VF_OK;
 }
 
@@ -652,56 +721,82 @@ static double vfdm_pt_early_until(const struct pt_mode *m, int is) {
   return background_at_loga(m->ba, loga, &pt, &err) == VF_OK ? pt.tau : m->tau;
 }
 
+/* (rho_A + P_A) theta_A / (rho_A aH kappa) without its eta terms, from the state's form u */
+static double vfdm_pt_theta_regular(const struct vfdm_pt_background *b, const double *u) {
+  double S = b->sin_t, C = b->cos_t;
+  return b->cos2_g / b->four_kappa_y * b->y * (-S * u[VFDM_U_L0] + b->one_m_cos * u[VFDM_DELTA_L1]) +
+         b->sin2_g * (S * u[VFDM_U_T0] + (1. + C) * u[VFDM_DELTA_T1]);
+}
+
 /* Fluid variables, eq. delta_rho and the three equations after it. */
 static void vfdm_pt_fluid(const struct pt_mode *m, int is, const double *state, struct pt_fluid *out) {
   struct vfdm_pt_background b;
   vfdm_pt_background_at(m, is, &b);
   double buf[VFDM_N_PT_VARS];
-  const double *v = vfdm_pt_vars(m, is, &b, state, buf);
-  const double L0 = v[VFDM_DELTA_L0], L1 = v[VFDM_DELTA_L1], T0 = v[VFDM_DELTA_T0], T1 = v[VFDM_DELTA_T1];
-  const double k = b.kappa, y = b.y, S = b.sin_t, C = b.cos_t, D = b.four_kappa_y, eta = m->mt.eta;
-  const double cos_2g = b.cos2_g - b.sin2_g, L = b.cos2_g / D;
+  const double *u = vfdm_pt_vars(m, is, &b, state, buf);
+  const double uL0 = u[VFDM_U_L0], L1 = u[VFDM_DELTA_L1], uT0 = u[VFDM_U_T0], T1 = u[VFDM_DELTA_T1];
+  const double k = b.kappa, y = b.y, S = b.sin_t, C = b.cos_t, omc = b.one_m_cos, D = b.four_kappa_y;
+  const double eta = m->mt.eta, L = b.cos2_g / D;
+  /* With delta_L0 = u_L0 - 4 eta D/y, delta_T0 = u_T0 - 2 eta (D = 4 kappa + y) the eta terms of eq.
+   * delta_rho, of delta P_A and of the shear are -W, W and (4/3) W, W = 8 kappa (1 - cos) eta cos^2
+   * gamma_k / y: their sin^2 gamma_k parts cancel, and e.g. 4 - 4 (2 kappa (1 - cos) + y)/y
+   * = -8 kappa (1 - cos)/y. Those of theta_A are 2 (3 cos^2 gamma_k - 1) sin eta times rho_A aH kappa. */
+  const double W = 8. * k * omc * eta * b.cos2_g / y;
   /* eq. delta_rho */
-  out->delta_rho = b.rho * (L * ((2. * k * b.one_m_cos + y) * L0 + 2. * S * k * L1) + b.sin2_g * T0 +
-                            (3. + cos_2g) * eta);
+  out->delta_rho = b.rho * (L * ((2. * k * omc + y) * uL0 + 2. * S * k * L1) - W + b.sin2_g * uT0);
   /* delta P_A */
-  out->delta_p = b.rho / 3. * (L * (((2. * k + y) * C - 2. * k) * L0 - S * (2. * k + y) * L1) +
-                               b.sin2_g * (C * T0 - S * T1) + (3. + cos_2g) * C * eta);
+  out->delta_p = b.rho / 3. * (L * (((2. * k + y) * C - 2. * k) * uL0 - S * (2. * k + y) * L1) + W +
+                               b.sin2_g * (C * uT0 - S * T1));
   /* (rho_A + P_A) theta_A */
-  out->rho_plus_p_theta = b.rho * m->bg.conf_H * k *
-                          (L * y * (-S * L0 + b.one_m_cos * L1) + b.sin2_g * (S * T0 + (1. + C) * T1));
+  out->rho_plus_p_theta = b.rho * m->bg.conf_H * k * (vfdm_pt_theta_regular(&b, u) + 2. * (3. * b.cos2_g - 1.) * S * eta);
   /* (rho_A + P_A) delta Sigma_A,par */
-  out->rho_plus_p_shear = 4. / 3. * b.rho * L * ((-2. * k * b.one_m_cos + C * y) * L0 - S * (2. * k + y) * L1) +
-                          2. / 3. * b.rho * b.sin2_g * (-C * T0 + S * T1) +
-                          2. / 3. * b.rho * (3. + 5. * cos_2g) * C * eta;
+  out->rho_plus_p_shear = 4. / 3. * b.rho * (L * ((-2. * k * omc + C * y) * uL0 - S * (2. * k + y) * L1) + W) +
+                          2. / 3. * b.rho * b.sin2_g * (-C * uT0 + S * T1);
 }
 
 /* eqs. eq_mov_delta0_L ... eq_mov_delta1_T, in N = ln a there; d/dtau = H_conf d/dN, and the
  * metric sources h' + 8 eta', h' + 4 eta' are d/dtau already. */
-static int vfdm_pt_derivs(const struct pt_mode *m, int is, const double *v, double *dv, vf_err *err) {
+static int vfdm_pt_derivs(const struct pt_mode *m, int is, const double *u, double *du, vf_err *err) {
   (void)err;
   struct vfdm_pt_background b;
   vfdm_pt_background_at(m, is, &b);
+  double v[VFDM_N_PT_VARS], dv[VFDM_N_PT_VARS];
+  vfdm_pt_paper_vars(m, &b, u, v);
   const double L0 = v[VFDM_DELTA_L0], L1 = v[VFDM_DELTA_L1], T0 = v[VFDM_DELTA_T0], T1 = v[VFDM_DELTA_T1];
   const double k = b.kappa, S = b.sin_t, C = b.cos_t, omc = b.one_m_cos, D = b.four_kappa_y, H = m->bg.conf_H;
   const double src_L = m->mt.h_prime + 8. * m->mt.eta_prime, src_T = m->mt.h_prime + 4. * m->mt.eta_prime;
-  /* eq. eq_mov_delta0_L */
-  dv[VFDM_DELTA_L0] = H * (-k * (S + 4. * (1. + C) / D) * L0 + (S - k * (1. + C - 4. * S / D)) * L1) -
-                      0.5 * omc * src_L;
+  const double eta = m->mt.eta;
+  /* eq. eq_mov_delta0_L for u_L0 = delta_L0 + 4 eta D/y, (D/y)' = -8 conf_H kappa/y: the eta terms of
+   * the first term and of (4 eta D/y)' add up to 4 conf_H kappa eta (sin D - 4 (1 - cos))/y */
+  du[VFDM_U_L0] = H * (-k * (S + 4. * (1. + C) / D) * u[VFDM_U_L0] + (S - k * (1. + C - 4. * S / D)) * L1) +
+                  4. * H * k * eta * (S * D - 4. * omc) / b.y - 0.5 * omc * src_L + 4. * m->mt.eta_prime * b.D_over_y;
   /* eq. eq_mov_delta1_L */
   dv[VFDM_DELTA_L1] = H * (k * (omc + 4. * S / D) * L0 + (C + k * (S - 4. * omc / D)) * L1) - 0.5 * S * src_L;
   /* eq. eq_mov_delta0_T */
   dv[VFDM_DELTA_T0] = H * (-k * S * T0 + (S - k * (1. + C)) * T1) - 0.5 * (1. + C) * src_T;
   /* eq. eq_mov_delta1_T */
   dv[VFDM_DELTA_T1] = H * (k * omc * T0 + (C + k * S) * T1) + 0.5 * S * src_T;
+  du[VFDM_DELTA_L1] = dv[VFDM_DELTA_L1];
+  du[VFDM_U_T0] = dv[VFDM_DELTA_T0] + 2. * m->mt.eta_prime;
+  du[VFDM_DELTA_T1] = dv[VFDM_DELTA_T1];
   return VF_OK;
 }
 
-/* eq. einstein_0i_synch: k^2 eta' = (3/2) k^2 sigma_par eta + ..., sigma_par = (3/2)(cos^2 gamma_k - 1/3) sigma_A */
-static double vfdm_pt_eta_prime_shear(const struct pt_mode *m, int is) {
-  const double *var = m->bg.var + m->ba->var_offset[is];
-  double sigma_par = 1.5 * (m->cos_gamma * m->cos_gamma - 1. / 3.) * var[VFDM_SIGMA_A];
-  return 1.5 * sigma_par * m->mt.eta;
+/* The field's terms of eq. einstein_0i_synch, eta' = (3/2) sigma_par eta + (3/2) a^2 (rho_A + P_A)
+ * theta_A / k^2 + ..., sigma_par = (3/2)(cos^2 gamma_k - 1/3) sigma_A. With (3/2) a^2 rho_A aH kappa / k^2
+ * = (3/4) a rho_A / m, the eta terms of theta_A (vfdm_pt_fluid) are (9/4)(cos^2 gamma_k - 1/3)
+ * (2 a rho_A sin / m) eta; with the shear term they make (9/4)(cos^2 gamma_k - 1/3) (sigma_A + 2 a rho_A sin
+ * / m) eta, exactly 0 until 0.8 theta_0 (the background's Sigma_A; frw has no shear term). */
+static double vfdm_pt_eta_prime(const struct pt_mode *m, int is, const double *state) {
+  const struct vfdm *self = m->ba->data[is];
+  struct vfdm_pt_background b;
+  vfdm_pt_background_at(m, is, &b);
+  double buf[VFDM_N_PT_VARS];
+  const double *u = vfdm_pt_vars(m, is, &b, state, buf);
+  double a_rho_over_m = m->bg.a * b.rho / self->m, c2 = b.cos2_g - 1. / 3.;
+  double eta_terms = self->geometry == VFDM_FRW ? 4.5 * c2 * a_rho_over_m * b.sin_t * m->mt.eta
+                                                : 2.25 * c2 * b.sigma_A_plus * m->mt.eta;
+  return 0.75 * a_rho_over_m * vfdm_pt_theta_regular(&b, u) + eta_terms;
 }
 
 /* delta_A, theta_A, delta P_A / rho_A and the shear sigma_A of the fluid (synchronous gauge) */
@@ -735,7 +830,7 @@ static const char *vfdm_pt_column_name(int i) {
 
 /* delta and theta in the Newtonian gauge like the other species' columns (delta_N = delta
  * - 3 (1 + w) H_conf alpha, theta_N = theta + k^2 alpha); delta_p_vf = delta P_A / rho_A and
- * shear_vf in the synchronous gauge; the four field variables as integrated. */
+ * shear_vf in the synchronous gauge; the paper's four field variables. */
 static void vfdm_pt_columns(const struct pt_mode *m, int is, const double *v, double *out) {
   double delta, theta, delta_p, shear;
   vfdm_pt_fluid_contrasts(m, is, v, &delta, &theta, &delta_p, &shear);
@@ -747,8 +842,7 @@ static void vfdm_pt_columns(const struct pt_mode *m, int is, const double *v, do
   struct vfdm_pt_background b;
   vfdm_pt_background_at(m, is, &b);
   double buf[VFDM_N_PT_VARS];
-  const double *now = vfdm_pt_vars(m, is, &b, v, buf);
-  for (int i = 0; i < VFDM_N_PT_VARS; i++) out[VP_FIELD + i] = now[i];
+  vfdm_pt_paper_vars(m, &b, vfdm_pt_vars(m, is, &b, v, buf), out + VP_FIELD);
 }
 
 /* denser modes around the Jeans scale (field_jeans_modes_per_decade) */
@@ -769,7 +863,7 @@ static const struct species_pt vfdm_pt = {
     .n_columns = vfdm_pt_n_columns,
     .column_name = vfdm_pt_column_name,
     .columns = vfdm_pt_columns,
-    .eta_prime_shear = vfdm_pt_eta_prime_shear,
+    .eta_prime = vfdm_pt_eta_prime,
     .can_start = vfdm_pt_can_start,
     .k_density = vfdm_pt_k_density,
     .approx_time = vfdm_pt_approx_time,

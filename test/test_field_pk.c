@@ -271,11 +271,21 @@ static void adiabatic_start(void) {
     CHECK(spt->initial(&m, vf, &ic, v, &err) == VF_OK, "initial: %s", err.msg);
     struct pt_fluid f;
     spt->fluid(&m, vf, v, &f);
-    double theta_term = 1.5 * m.bg.a * m.bg.a * f.rho_plus_p_theta / m.k2, shear_term = spt->eta_prime_shear(&m, vf);
-    printf("angle %d: theta_A term %.6e, shear term %.6e of eta' (1/Mpc)\n", ia, theta_term, shear_term);
-    if (ia != 1) /* at cos^2 = 1/2 both are small: sigma_par = sigma_A/4, theta_A (9 cos^2 - 3) */
+    /* (3/2) a^2 (rho_A + P_A) theta_A / k^2 and (3/2) sigma_par eta, sigma_A from the background's column */
+    enum { VC_SIGMA_A = 5 };
+    double sigma_A = r.ba.type[vf]->bg_column_value_at(r.ba.data[vf], &r.ba, &m.bg, m.bg.var + r.ba.var_offset[vf],
+                                                       VC_SIGMA_A);
+    double theta_term = 1.5 * m.bg.a * m.bg.a * f.rho_plus_p_theta / m.k2;
+    double shear_term = 2.25 * (m.cos_gamma * m.cos_gamma - 1. / 3.) * sigma_A * m.mt.eta;
+    double both = spt->eta_prime(&m, vf, v); /* the species' own sum of the two, without the cancellation */
+    printf("angle %d: theta_A term %.6e, shear term %.6e, their sum %.3e, the species' sum %.3e of eta' (1/Mpc)\n", ia,
+           theta_term, shear_term, theta_term + shear_term, both);
+    if (ia != 1) { /* at cos^2 = 1/2 both are small: sigma_par = sigma_A/4, theta_A (9 cos^2 - 3) */
       CHECK(fabs(theta_term + shear_term) < 1e-3 * fabs(shear_term), "theta_A not cancelled: %g vs %g", theta_term,
             shear_term);
+      CHECK(fabs(both - (theta_term + shear_term)) < 1e-8 * fabs(shear_term), "the species' eta' %g is not the sum %g",
+            both, theta_term + shear_term);
+    }
   }
   chain_free(&r);
 }

@@ -1,7 +1,7 @@
 /* VFDM background (species_vfdm.c through the background module) against class.VFDM
  * (test/data/vfdm_*_background.dat, thinned copies of ../shared/reference/), the limits the paper
  * states (rho_A ∝ a^-4 before a_osc and ∝ a^-3 after, a constant shear abundance before a_osc,
- * the shear attractor sigma_A = -4 H_conf Omega_A), the shooting, the Friedmann equation with the
+ * the shear attractor sigma_A = -4 H_conf Omega_A, the shear equation), the shooting, the Friedmann equation with the
  * paper's sigma_A^2/4, and input errors.
  *
  * A known difference: class.VFDM starts y = 2m/H with H from radiation alone, leaving out the field's
@@ -204,6 +204,28 @@ static void physics_limits(void) {
     CHECK_REL(pt.conf_H_prime, rhs, 1e-12, "eq. friedman_1 at a = 1e-8");
     CHECK_REL(Os, pt.rho_shear / (pt.H * pt.H), 1e-12, "Omega_sigma = sigma_A^2/(4 H_conf^2)");
   }
+
+  /* the paper's shear equation (eq. metric_shear_eq along A), sigma_A' = -2 sigma_A - 12 a^2 p_A / H_conf in
+   * N, from the sigma_A column by centred differences (the background integrates Sigma_A = sigma_A + 2 a rho_A
+   * s g / m instead), compared with the larger of the two terms: in the radiation era (theta < 3), and
+   * after the cut-off (theta_0 = 100 at ~10 a_osc). In between, the splines of the background resolve the
+   * oscillations to ~1e-4 only (the same with sigma_A integrated). */
+  double worst_shear_eq = 0;
+  for (double lga = log(1e-3 * a_osc); lga < log(100. * a_osc); lga += 0.0137) {
+    const double dN = 1e-4;
+    background_at_loga(&ba, lga, &pt, &err);
+    double theta = column(&ba, s, &pt, VC_THETA);
+    if (theta > 3. && pt.a < 12. * a_osc) continue;
+    double sigma = column(&ba, s, &pt, VC_SIGMA_A), source = 12. * pt.a * pt.a * pt.p[s] / pt.conf_H;
+    background_at_loga(&ba, lga - dN, &pt, &err);
+    double sigma_lo = column(&ba, s, &pt, VC_SIGMA_A);
+    background_at_loga(&ba, lga + dN, &pt, &err);
+    double sigma_hi = column(&ba, s, &pt, VC_SIGMA_A);
+    double lhs = (sigma_hi - sigma_lo) / (2. * dN), rhs = -2. * sigma - source;
+    worst_shear_eq = fmax(worst_shear_eq, fabs(lhs - rhs) / fmax(fabs(2. * sigma), fabs(source)));
+  }
+  printf("sigma_A' = -2 sigma_A - 12 a^2 p_A / H_conf (theta < 3, a > 12 a_osc): off by <= %.2e\n", worst_shear_eq);
+  CHECK(worst_shear_eq < 1e-6, "the shear equation: off by %.3g", worst_shear_eq);
 
   /* after a_osc: rho_A ∝ a^-3 on average, exactly once the cut-off has acted */
   background_at_loga(&ba, log(1e3 * a_osc), &pt, &err);
