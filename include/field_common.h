@@ -103,15 +103,23 @@ int field_find_a_osc(const struct background *ba, double m, double *a_osc, vf_er
 /* Modes per decade around the Jeans scale at oscillation, k_J,osc = a_osc sqrt(m H_osc), where
  * P(k)/P_LCDM falls from ~0.9 to ~0.1 (at 0.8 - 1.5 k_J,osc for both fields): 10 per decade
  * there leave 14 % errors, 40 leave 0.1 %. A bump FIELD_JEANS_MODES_PER_DECADE exp(-u^4),
- * u = ln(k / (FIELD_JEANS_CENTER k_J,osc)) / ln(FIELD_JEANS_WIDTH); 0 when k_J,osc is NAN. */
+ * u = ln(k / (FIELD_JEANS_CENTER k_J,osc)) / ln(FIELD_JEANS_WIDTH), ln(FIELD_JEANS_WIDTH_ABOVE) above
+ * the centre; 0 when k_J,osc is NAN. Above the centre the peak below covers the fall of P/P_LCDM
+ * to ~1e-3; further out the spectrum is a train of Jeans oscillations with zeros, which neither 40
+ * nor 10 modes per decade resolve: P there changed by less than 1e-3 of itself (down to
+ * P/P_LCDM = 1e-3, both fields at 1e-24 eV) when the bump's upper half, out to ~4 k_J,osc, was
+ * narrowed to this, and SFDM took 8 % less time (these modes are the most expensive). */
 #define FIELD_JEANS_MODES_PER_DECADE 40.
 #define FIELD_JEANS_CENTER 1.2
 #define FIELD_JEANS_WIDTH 3.
+#define FIELD_JEANS_WIDTH_ABOVE 1.25
 /* and a narrow peak over the steepest part of the cut-off (P/P_LCDM from ~0.5 to ~0.05, around
- * 1.05 k_J,osc), where the interpolation between modes decides the error: at default precision it
- * takes SFDM 1e-24 eV from 7.6 % to 0.3 % and VFDM 1e-24 eV, gamma_k = 0 from 5.8 % to 1.6 % where
- * P/P_LCDM >= 0.1, for ~10 % more modes. */
-#define FIELD_CUTOFF_MODES_PER_DECADE 120.
+ * 1.05 k_J,osc), where the interpolation between modes decides the error. Measured at default
+ * precision against runs with high_precision.pre and 240 modes per decade here, SFDM and VFDM
+ * (gamma_k = 0, pi/2) at seven masses from 1.5e-25 to 2e-22 eV, largest |dP/P| where P/P_LCDM >= 0.1
+ * (k <= 10 h/Mpc): 0.17 % with 80 per decade, 1.1 % with 60, 0.11 % with 120 (which costs SFDM 6 %
+ * more time); where P/P_LCDM >= 0.5 it is 0.07 - 0.08 % for all three. */
+#define FIELD_CUTOFF_MODES_PER_DECADE 80.
 #define FIELD_CUTOFF_CENTER 1.05
 #define FIELD_CUTOFF_WIDTH 1.4
 double field_jeans_modes_per_decade(double k, double k_J_osc);
