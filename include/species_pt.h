@@ -112,8 +112,8 @@ struct species_pt {
   double (*approx_time)(const struct pt_mode *m, int is);
   /* The time until which the species' early approximation holds for this mode (at most m->tau:
    * none), asked once per mode at its start (m->tau). Until then bit `is` of m->ap.species_early
-   * is set, and `active`, `fluid`, `transfer`, `columns` see it; at its end the driver calls
-   * switch_approx. May be NULL. */
+   * is set, and `active`, `fluid`, `transfer`, `columns` see it (`fluid` may use m->mt.eta only:
+   * the driver makes no second pass for it); at its end the driver calls switch_approx. May be NULL. */
   double (*early_approx_until)(const struct pt_mode *m, int is);
   /* Modes per decade the species needs at k (1/Mpc), e.g. around a Jeans scale where its spectra
    * change fast; the k list takes the largest of these and its own density. May be NULL. */

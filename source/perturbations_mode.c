@@ -115,7 +115,7 @@ static void einstein(struct pt_mode *m, const struct pt_fluid *tot, double eta_p
 
 /* The metric at the current time from the state y. Under tight coupling, radiation streaming and
  * the species' own approximations some fluids depend on the metric: a first pass with
- * h' = alpha = 0, then the final one. */
+ * h' = alpha = 0, then the final one. (The early approximations use eta only.) */
 static void metric(struct pt_mode_workspace *w, const double *y, struct pt_fluid *tot) {
   struct pt_mode *m = &w->m;
   m->mt = (struct pt_metric){0};
@@ -123,7 +123,7 @@ static void metric(struct pt_mode_workspace *w, const double *y, struct pt_fluid
   double eta_prime;
   sum_fluids(w, y, tot, &eta_prime);
   einstein(m, tot, eta_prime);
-  if (m->ap.tca || m->ap.rsa || m->ap.species || m->ap.species_early) {
+  if (m->ap.tca || m->ap.rsa || m->ap.species) {
     sum_fluids(w, y, tot, &eta_prime);
     einstein(m, tot, eta_prime);
   }

@@ -46,6 +46,23 @@ static void ur_rho_p(const void *data, const struct background *ba, double loga,
 /* delta_ur, theta_ur, then F_l (l = 2..l_max_ur; shear_ur = F_2/2) at index l */
 enum { UR_DELTA = 0, UR_THETA = 1, UR_F2 = 2 };
 
+/* The early approximation: while k tau < UR_EARLY_K_TAU the hierarchy stops at UR_EARLY_L_MAX
+ * (F_l ~ (k tau)^l / (2l+1)!! outside the horizon: F_13 ~ 3e-7 F_2 at k tau = 4, and its pull on F_2
+ * is smaller by ~(k tau / 2l)^10 again); the higher moments start from 0 at the switch. This
+ * matters for the modes that start early, when the fields need it (y = 2m/H <= 0.01), and spend
+ * hundreds of steps outside the horizon with the field's oscillation. */
+#define UR_EARLY_L_MAX 12
+#define UR_EARLY_K_TAU 4.
+
+static int ur_is_early(const struct pt_mode *m) {
+  return (m->ap.species_early >> m->ba->index_ur) & 1u;
+}
+
+/* last integrated multipole */
+static int ur_l_max(const struct pt_mode *m) {
+  return ur_is_early(m) && UR_EARLY_L_MAX < m->pr->l_max_ur ? UR_EARLY_L_MAX : m->pr->l_max_ur;
+}
+
 static int ur_n_vars(const struct pt_precision *pr) {
   return pr->l_max_ur + 1;
 }
@@ -61,8 +78,19 @@ static void ur_var_name(const struct pt_precision *pr, int i, char *buf, size_t 
 }
 
 static void ur_active(const struct pt_mode *m, int *is_active) {
-  int n = ur_n_vars(m->pr);
-  for (int i = 0; i < n; i++) is_active[i] = !m->ap.rsa && (!m->ap.ufa_ur || i <= UR_F2);
+  int n = ur_n_vars(m->pr), l_max = ur_l_max(m);
+  for (int i = 0; i < n; i++) is_active[i] = !m->ap.rsa && (!m->ap.ufa_ur || i <= UR_F2) && i <= l_max;
+}
+
+static double ur_early_until(const struct pt_mode *m, int is) {
+  (void)is;
+  return UR_EARLY_K_TAU / m->k;
+}
+
+/* the end of the early approximation: the moments above UR_EARLY_L_MAX from 0 */
+static void ur_switch_approx(const struct pt_mode *m, int is, const struct pt_approx *from, double *y) {
+  if (!((from->species_early >> is) & 1u) || ur_is_early(m)) return;
+  for (int l = UR_EARLY_L_MAX + 1; l <= m->pr->l_max_ur; l++) y[l] = 0;
 }
 
 /* MB95 eq. 96 with the matter corrections (om tau) */
@@ -120,10 +148,13 @@ static int ur_derivs(const struct pt_mode *m, int is, const double *y, double *d
     dy[UR_F2] = -3. / m->tau * F[2] + 4. / 3. * (y[UR_THETA] + m->mt.k2_alpha - 6. * phi_prime);
     return VF_OK;
   }
-  const int lmax = m->pr->l_max_ur;
+  const int lmax = ur_l_max(m);
   dy[UR_F2] = 8. / 15. * (y[UR_THETA] + m->mt.k2_alpha) - 0.6 * k * F[3];
   for (int l = 3; l < lmax; l++) dy[l] = k / (2. * l + 1.) * (l * F[l - 1] - (l + 1.) * F[l + 1]);
-  dy[lmax] = k * F[lmax - 1] - (lmax + 1.) / m->tau * F[lmax]; /* MB95 eq. 51 */
+  if (ur_is_early(m))
+    dy[lmax] = k / (2. * lmax + 1.) * lmax * F[lmax - 1]; /* F_{l_max+1} = 0 */
+  else
+    dy[lmax] = k * F[lmax - 1] - (lmax + 1.) / m->tau * F[lmax]; /* MB95 eq. 51 */
   return VF_OK;
 }
 
@@ -158,6 +189,7 @@ static const struct species_pt species_ur_pt = {
     .var_name = ur_var_name,
     .active = ur_active,
     .initial = ur_initial,
+    .switch_approx = ur_switch_approx,
     .fluid = ur_fluid,
     .derivs = ur_derivs,
     .transfer = ur_transfer,
@@ -165,6 +197,7 @@ static const struct species_pt species_ur_pt = {
     .n_columns = ur_n_columns,
     .column_name = ur_column_name,
     .columns = ur_columns,
+    .early_approx_until = ur_early_until,
 };
 
 const struct species_type species_ur = {
