@@ -113,16 +113,20 @@ int field_find_a_osc(const struct background *ba, double m, double *a_osc, vf_er
 #define FIELD_JEANS_CENTER 1.2
 #define FIELD_JEANS_WIDTH 3.
 #define FIELD_JEANS_WIDTH_ABOVE 1.25
-/* and a narrow peak over the steepest part of the cut-off (P/P_LCDM from ~0.5 to ~0.05, around
- * 1.05 k_J,osc), where the interpolation between modes decides the error. Measured at default
- * precision against runs with high_precision.pre and 240 modes per decade here, SFDM and VFDM
- * (gamma_k = 0, pi/2) at seven masses from 1.5e-25 to 2e-22 eV, largest |dP/P| where P/P_LCDM >= 0.1
- * (k <= 10 h/Mpc): 0.17 % with 80 per decade, 1.1 % with 60, 0.11 % with 120 (which costs SFDM 6 %
- * more time); where P/P_LCDM >= 0.5 it is 0.07 - 0.08 % for all three. */
-#define FIELD_CUTOFF_MODES_PER_DECADE 80.
+/* and a narrow peak of cutoff_modes_per_decade over the steepest part of the cut-off (P/P_LCDM
+ * from ~0.5 to ~0.05, around 1.05 k_J,osc), where the interpolation between modes decides the
+ * error. Measured at default precision against runs with high_precision.pre and 240 modes per
+ * decade here, at seven masses from 1.5e-25 to 2e-22 eV, largest |dP/P| where P/P_LCDM >= 0.1
+ * (k <= 10 h/Mpc), VFDM (gamma_k = 0, pi/2) / SFDM: 0.11 % / 0.10 % with 120 per decade, 0.17 % /
+ * 0.13 % with 80, 1.1 % / 0.75 % with 60, 1.3 % / 0.88 % with 50; where P/P_LCDM >= 0.5 it is
+ * 0.07 - 0.08 % for all. Each field takes the density its error budget allows (FIELD_CUTOFF_*). */
 #define FIELD_CUTOFF_CENTER 1.05
 #define FIELD_CUTOFF_WIDTH 1.4
-double field_jeans_modes_per_decade(double k, double k_J_osc);
+/* VFDM: its P differs from class.VFDM's by up to ~3 % near P/P_LCDM = 0.1 at 1e-25 eV; SFDM: by
+ * 0.45 % at most, and 60 per decade makes it 11 % faster than 80 */
+#define FIELD_CUTOFF_MODES_PER_DECADE_VFDM 80.
+#define FIELD_CUTOFF_MODES_PER_DECADE_SFDM 60.
+double field_jeans_modes_per_decade(double k, double k_J_osc, double cutoff_modes_per_decade);
 
 /* ---- queries of other modules ---------------------------------------------------------------- */
 

@@ -82,9 +82,12 @@ struct species_pt {
   /* The regime changed from `from` to m->ap at m->tau (m->mt valid): give the variables that
    * become active their values from the approximation that ends. May be NULL. */
   void (*switch_approx)(const struct pt_mode *m, int is, const struct pt_approx *from, double *y);
-  /* Stress-energy perturbation; may use m->mt (approximations: the driver then calls it again
-   * once the metric is known). `is` is the species' index in ba->type. */
+  /* Stress-energy perturbation; may use m->mt when fluid_uses_metric says so (the driver then calls
+   * it again once the metric is known). `is` is the species' index in ba->type. */
   void (*fluid)(const struct pt_mode *m, int is, const double *y, struct pt_fluid *out);
+  /* 1 when `fluid` (and eta_prime) use m->mt beyond eta in the regime m->ap (an approximation);
+   * NULL: never. */
+  int (*fluid_uses_metric)(const struct pt_mode *m, int is);
   /* d/dtau of the active variables (frozen ones are ignored), given m->mt. */
   int (*derivs)(const struct pt_mode *m, int is, const double *y, double *dy, vf_err *err);
   /* Density contrast and velocity divergence for the transfer functions (synchronous gauge). */
@@ -112,8 +115,8 @@ struct species_pt {
   double (*approx_time)(const struct pt_mode *m, int is);
   /* The time until which the species' early approximation holds for this mode (at most m->tau:
    * none), asked once per mode at its start (m->tau). Until then bit `is` of m->ap.species_early
-   * is set, and `active`, `fluid`, `transfer`, `columns` see it (`fluid` may use m->mt.eta only:
-   * the driver makes no second pass for it); at its end the driver calls switch_approx. May be NULL. */
+   * is set, and `active`, `fluid`, `transfer`, `columns` see it; at its end the driver calls
+   * switch_approx. May be NULL. */
   double (*early_approx_until)(const struct pt_mode *m, int is);
   /* Modes per decade the species needs at k (1/Mpc), e.g. around a Jeans scale where its spectra
    * change fast; the k list takes the largest of these and its own density. May be NULL. */

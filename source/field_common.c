@@ -199,10 +199,10 @@ int field_find_a_osc(const struct background *ba, double m, double *a_osc, vf_er
   return VF_OK;
 }
 
-double field_jeans_modes_per_decade(double k, double k_J_osc) {
+double field_jeans_modes_per_decade(double k, double k_J_osc, double cutoff_modes_per_decade) {
   if (!(k_J_osc > 0)) return 0;
   double u = log(k / (FIELD_JEANS_CENTER * k_J_osc)) /
              log(k < FIELD_JEANS_CENTER * k_J_osc ? FIELD_JEANS_WIDTH : FIELD_JEANS_WIDTH_ABOVE);
   double v = log(k / (FIELD_CUTOFF_CENTER * k_J_osc)) / log(FIELD_CUTOFF_WIDTH);
-  return fmax(FIELD_JEANS_MODES_PER_DECADE * exp(-u * u * u * u), FIELD_CUTOFF_MODES_PER_DECADE * exp(-v * v * v * v));
+  return fmax(FIELD_JEANS_MODES_PER_DECADE * exp(-u * u * u * u), cutoff_modes_per_decade * exp(-v * v * v * v));
 }

@@ -78,24 +78,28 @@ static int set_time(struct pt_mode_workspace *w, double tau, vf_err *err) {
   return VF_OK;
 }
 
-/* Sum of the species' stress-energy perturbations (the fluids may read m->mt), and eta' of the 0i
+/* One species' stress-energy perturbation (the fluids may read m->mt) and its term of eta' in the 0i
  * equation (species_pt.eta_prime). */
-static void sum_fluids(const struct pt_mode_workspace *w, const double *y, struct pt_fluid *tot, double *eta_prime) {
-  const struct background *ba = w->ba;
+static void species_fluid(const struct pt_mode_workspace *w, int s, const double *y, struct pt_fluid *f,
+                          double *eta_prime) {
   const struct pt_mode *m = &w->m;
+  const struct species_pt *spt = w->ba->type[s]->pt;
+  const double *ys = y + w->pt->offset[s];
+  spt->fluid(m, s, ys, f);
+  *eta_prime = spt->eta_prime != NULL ? spt->eta_prime(m, s, ys) : 1.5 * m->bg.a * m->bg.a * f->rho_plus_p_theta / m->k2;
+}
+
+static void sum_fluids(const struct pt_mode_workspace *w, const struct pt_fluid *f, const double *eta_prime_s,
+                       struct pt_fluid *tot, double *eta_prime) {
   *tot = (struct pt_fluid){0, 0, 0, 0};
   *eta_prime = 0;
-  for (int s = 0; s < ba->n_species; s++) {
-    const struct species_pt *spt = ba->type[s]->pt;
-    if (spt == NULL) continue;
-    const double *ys = y + w->pt->offset[s];
-    struct pt_fluid f;
-    spt->fluid(m, s, ys, &f);
-    tot->delta_rho += f.delta_rho;
-    tot->delta_p += f.delta_p;
-    tot->rho_plus_p_theta += f.rho_plus_p_theta;
-    tot->rho_plus_p_shear += f.rho_plus_p_shear;
-    *eta_prime += spt->eta_prime != NULL ? spt->eta_prime(m, s, ys) : 1.5 * m->bg.a * m->bg.a * f.rho_plus_p_theta / m->k2;
+  for (int s = 0; s < w->ba->n_species; s++) {
+    if (w->ba->type[s]->pt == NULL) continue;
+    tot->delta_rho += f[s].delta_rho;
+    tot->delta_p += f[s].delta_p;
+    tot->rho_plus_p_theta += f[s].rho_plus_p_theta;
+    tot->rho_plus_p_shear += f[s].rho_plus_p_shear;
+    *eta_prime += eta_prime_s[s];
   }
 }
 
@@ -114,17 +118,28 @@ static void einstein(struct pt_mode *m, const struct pt_fluid *tot, double eta_p
 }
 
 /* The metric at the current time from the state y. Under tight coupling, radiation streaming and
- * the species' own approximations some fluids depend on the metric: a first pass with
- * h' = alpha = 0, then the final one. (The early approximations use eta only.) */
+ * the species' own approximations some fluids depend on the metric (species_pt.fluid_uses_metric):
+ * a first pass with h' = alpha = 0, then the final one with those fluids again. */
 static void metric(struct pt_mode_workspace *w, const double *y, struct pt_fluid *tot) {
   struct pt_mode *m = &w->m;
+  const struct background *ba = w->ba;
   m->mt = (struct pt_metric){0};
   m->mt.eta = y[w->pt->index_eta];
-  double eta_prime;
-  sum_fluids(w, y, tot, &eta_prime);
+  struct pt_fluid f[BG_MAX_SPECIES];
+  double eta_prime_s[BG_MAX_SPECIES], eta_prime;
+  for (int s = 0; s < ba->n_species; s++)
+    if (ba->type[s]->pt != NULL) species_fluid(w, s, y, &f[s], &eta_prime_s[s]);
+  sum_fluids(w, f, eta_prime_s, tot, &eta_prime);
   einstein(m, tot, eta_prime);
-  if (m->ap.tca || m->ap.rsa || m->ap.species) {
-    sum_fluids(w, y, tot, &eta_prime);
+  int again = 0;
+  for (int s = 0; s < ba->n_species; s++) {
+    const struct species_pt *spt = ba->type[s]->pt;
+    if (spt == NULL || spt->fluid_uses_metric == NULL || !spt->fluid_uses_metric(m, s)) continue;
+    species_fluid(w, s, y, &f[s], &eta_prime_s[s]);
+    again = 1;
+  }
+  if (again) {
+    sum_fluids(w, f, eta_prime_s, tot, &eta_prime);
     einstein(m, tot, eta_prime);
   }
 }

@@ -144,6 +144,12 @@ static void photons_fluid(const struct pt_mode *m, int is, const double *y, stru
   out->rho_plus_p_shear = 4. / 3. * rho * shear;
 }
 
+/* the tight-coupling shear and the radiation-streaming solution follow the metric */
+static int photons_fluid_uses_metric(const struct pt_mode *m, int is) {
+  (void)is;
+  return m->ap.tca || m->ap.rsa;
+}
+
 static int photons_derivs(const struct pt_mode *m, int is, const double *y, double *dy, vf_err *err) {
   (void)err;
   if (m->ap.rsa) return VF_OK;
@@ -211,6 +217,7 @@ static const struct species_pt species_photons_pt = {
     .initial = photons_initial,
     .switch_approx = photons_switch,
     .fluid = photons_fluid,
+    .fluid_uses_metric = photons_fluid_uses_metric,
     .derivs = photons_derivs,
     .transfer = photons_transfer,
     .has_theta = 1,

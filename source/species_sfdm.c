@@ -313,7 +313,7 @@ static void sfdm_pt_columns(const struct pt_mode *m, int is, const double *v, do
 
 /* denser modes around the Jeans scale (field_jeans_modes_per_decade) */
 static double sfdm_pt_k_density(const struct background *ba, int is, double k) {
-  return field_jeans_modes_per_decade(k, ((const struct sfdm *)ba->data[is])->k_J_osc);
+  return field_jeans_modes_per_decade(k, ((const struct sfdm *)ba->data[is])->k_J_osc, FIELD_CUTOFF_MODES_PER_DECADE_SFDM);
 }
 
 static const struct species_pt sfdm_pt = {

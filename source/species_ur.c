@@ -127,6 +127,12 @@ static void ur_fluid(const struct pt_mode *m, int is, const double *y, struct pt
   out->rho_plus_p_shear = 4. / 3. * rho * shear;
 }
 
+/* the radiation-streaming solution follows the metric */
+static int ur_fluid_uses_metric(const struct pt_mode *m, int is) {
+  (void)is;
+  return m->ap.rsa;
+}
+
 static int ur_derivs(const struct pt_mode *m, int is, const double *y, double *dy, vf_err *err) {
   (void)is;
   (void)err;
@@ -191,6 +197,7 @@ static const struct species_pt species_ur_pt = {
     .initial = ur_initial,
     .switch_approx = ur_switch_approx,
     .fluid = ur_fluid,
+    .fluid_uses_metric = ur_fluid_uses_metric,
     .derivs = ur_derivs,
     .transfer = ur_transfer,
     .has_theta = 1,

@@ -594,6 +594,11 @@ static double vfdm_pt_approx_time(const struct pt_mode *m, int is) {
 
 extern const struct species_type species_vfdm;
 
+/* the quasi-static values follow the metric (the early ones use eta only) */
+static int vfdm_pt_fluid_uses_metric(const struct pt_mode *m, int is) {
+  return vfdm_pt_is_quasi_static(m, is);
+}
+
 static void vfdm_pt_active(const struct pt_mode *m, int *is_active) {
   int on = 1; /* `active` is not told the species' index: the run has at most one vector field */
   for (int s = 0; s < m->ba->n_species; s++)
@@ -847,7 +852,7 @@ static void vfdm_pt_columns(const struct pt_mode *m, int is, const double *v, do
 
 /* denser modes around the Jeans scale (field_jeans_modes_per_decade) */
 static double vfdm_pt_k_density(const struct background *ba, int is, double k) {
-  return field_jeans_modes_per_decade(k, ((const struct vfdm *)ba->data[is])->k_J_osc);
+  return field_jeans_modes_per_decade(k, ((const struct vfdm *)ba->data[is])->k_J_osc, FIELD_CUTOFF_MODES_PER_DECADE_VFDM);
 }
 
 static const struct species_pt vfdm_pt = {
@@ -857,6 +862,7 @@ static const struct species_pt vfdm_pt = {
     .initial = vfdm_pt_initial,
     .switch_approx = vfdm_pt_switch_approx,
     .fluid = vfdm_pt_fluid,
+    .fluid_uses_metric = vfdm_pt_fluid_uses_metric,
     .derivs = vfdm_pt_derivs,
     .transfer = vfdm_pt_transfer,
     .has_theta = 1,
