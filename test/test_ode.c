@@ -153,6 +153,46 @@ static void test_linalg(void) {
   CHECK(lu_factor(ls, NS, pivs) == 0, "LU of a sparse regular matrix");
   lu_solve(ls, NS, pivs, bs);
   for (int i = 0; i < NS; i++) CHECK_ABS(bs[i], xs[i], 1e-12, "sparse LU solve");
+  /* the fill-reducing order: an arrow matrix whose first variable is coupled to all, plus a chain.
+   * Eliminated first, it fills L and U completely; the order puts it last, where nothing fills. */
+  enum { NA = 24 };
+  double Ar[NA * NA] = {0}, la[NA * NA], xa[NA], ba[NA] = {0}, bp[NA];
+  for (int i = 0; i < NA; i++) {
+    Ar[i * NA + i] = 4.0 + 0.1 * i;
+    if (i > 1) Ar[i * NA + i - 1] = Ar[(i - 1) * NA + i] = 1.0;
+    if (i > 0) Ar[i] = Ar[i * NA] = 0.5 + 0.01 * i;
+    xa[i] = 1.0 - 0.05 * i;
+  }
+  for (int j = 0; j < NA; j++)
+    for (int i = 0; i < NA; i++) ba[i] += Ar[j * NA + i] * xa[j];
+  int perm[NA], pivo[LU_IWORK(NA)], seen[NA] = {0};
+  uint64_t work[LU_ORDER_WORK(NA)];
+  lu_min_degree_order(Ar, NA, perm, work);
+  int is_perm = 1;
+  for (int i = 0; i < NA; i++) {
+    is_perm &= perm[i] >= 0 && perm[i] < NA && !seen[perm[i]];
+    if (perm[i] >= 0 && perm[i] < NA) seen[perm[i]] = 1;
+  }
+  CHECK(is_perm, "lu_min_degree_order gives a permutation");
+  /* ... once it has no more neighbours than the others: among the last three */
+  int pos0 = 0;
+  while (pos0 < NA && perm[pos0] != 0) pos0++;
+  CHECK(pos0 >= NA - 3, "the variable coupled to all is eliminated at %d of %d", pos0, NA);
+  int fill_natural = 0, fill_ordered = 0;
+  memcpy(la, Ar, sizeof(Ar));
+  CHECK(lu_factor(la, NA, pivo) == 0, "LU of the arrow matrix");
+  for (int q = 0; q < NA * NA; q++) fill_natural += la[q] != 0.0;
+  for (int j = 0; j < NA; j++)
+    for (int i = 0; i < NA; i++) la[j * NA + i] = Ar[perm[j] * NA + perm[i]];
+  CHECK(lu_factor(la, NA, pivo) == 0, "LU of the reordered arrow matrix");
+  for (int q = 0; q < NA * NA; q++) fill_ordered += la[q] != 0.0;
+  for (int i = 0; i < NA; i++) bp[i] = ba[perm[i]];
+  lu_solve(la, NA, pivo, bp);
+  for (int i = 0; i < NA; i++) CHECK_ABS(bp[i], xa[perm[i]], 1e-13, "reordered LU solve");
+  printf("arrow matrix %d x %d: %d non-zeros in L and U in its order, %d in the fill-reducing one (A has %d)\n", NA, NA,
+         fill_natural, fill_ordered, 5 * NA - 6);
+  CHECK(fill_natural == NA * NA, "natural order fills completely: %d", fill_natural);
+  CHECK(fill_ordered == 5 * NA - 6, "the fill-reducing order keeps the pattern of A: %d non-zeros", fill_ordered);
   double Z[9] = {1, 2, 3, 2, 4, 6, 0, 1, 1}; /* second column = 2 x first */
   CHECK(lu_factor(Z, 3, piv) == 2, "singular matrix detected at column 2");
 }

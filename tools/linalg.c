@@ -2,24 +2,15 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
-/* The inner loops carry `omp simd`: the build uses -fopenmp, and at -O2 GCC would not vectorise
+/* The inner loop of lu_factor carries `omp simd`: the build uses -fopenmp, and at -O2 GCC would not vectorise
  * loops of unknown length by itself. */
 
-/* Appends the runs of non-zeros of c[lo..hi) to seg from index m as (first, last) pairs, joining
- * runs split by at most RUN_GAP zeros (a short loop over zeros costs less than a new run), and
- * returns the new end of seg. */
-#define RUN_GAP 4
-static int add_runs(const double *c, int lo, int hi, int *seg, int m) {
-  int last = -1 - RUN_GAP - 1;
-  for (int i = lo; i < hi; i++) {
-    if (c[i] == 0.0) continue;
-    if (i - last > RUN_GAP + 1) {
-      seg[m] = i;
-      m += 2;
-    }
-    seg[m - 1] = last = i;
-  }
+/* Appends the rows of the non-zeros of c[lo..hi) to idx from index m; returns the new end. */
+static int add_nonzeros(const double *c, int lo, int hi, int *idx, int m) {
+  for (int i = lo; i < hi; i++)
+    if (c[i] != 0.0) idx[m++] = i;
   return m;
 }
 
@@ -55,23 +46,66 @@ int lu_factor(double *a, int n, int *piv) {
       for (int i = k + 1; i <= last; i++) cj[i] -= akj * lk[i];
     }
   }
-  /* the non-zeros of the final columns (later row swaps move entries of earlier columns) as runs
-   * of rows for lu_solve: L below the diagonal, then U above it */
-  int *off = piv + n, *seg = piv + 3 * n + 1, m = 0;
+  /* the rows of the non-zeros of the final columns (later row swaps move entries of earlier
+   * columns) for lu_solve: L below the diagonal, then U above it */
+  int *off = piv + n, *idx = piv + 3 * n + 1, m = 0;
   for (int j = 0; j < n; j++) {
     off[j] = m;
-    m = add_runs(a + (size_t)j * n, j + 1, n, seg, m);
+    m = add_nonzeros(a + (size_t)j * n, j + 1, n, idx, m);
   }
   for (int j = 0; j < n; j++) {
     off[n + j] = m;
-    m = add_runs(a + (size_t)j * n, 0, j, seg, m);
+    m = add_nonzeros(a + (size_t)j * n, 0, j, idx, m);
   }
   off[2 * n] = m;
   return 0;
 }
 
+/* bit sets of n bits in words of 64 */
+static int bit_get(const uint64_t *set, int i) {
+  return (set[i >> 6] >> (i & 63)) & 1u;
+}
+
+static void bit_set(uint64_t *set, int i) {
+  set[i >> 6] |= (uint64_t)1 << (i & 63);
+}
+
+static void bit_clear(uint64_t *set, int i) {
+  set[i >> 6] &= ~((uint64_t)1 << (i & 63));
+}
+
+void lu_min_degree_order(const double *a, int n, int *perm, uint64_t *work) {
+  const size_t words = ((size_t)n + 63) / 64;
+  uint64_t *alive = work, *nb = work + words; /* nb + i words: the neighbours of i */
+  memset(work, 0, LU_ORDER_WORK(n) * sizeof(uint64_t));
+  for (int j = 0; j < n; j++)
+    for (int i = 0; i < n; i++)
+      if (i != j && a[(size_t)j * n + i] != 0.0) {
+        bit_set(nb + i * words, j);
+        bit_set(nb + j * words, i);
+      }
+  for (int i = 0; i < n; i++) bit_set(alive, i);
+  for (int step = 0; step < n; step++) {
+    int best = -1, best_degree = n + 1;
+    for (int i = 0; i < n; i++) {
+      if (!bit_get(alive, i)) continue;
+      int degree = 0;
+      for (size_t w = 0; w < words; w++) degree += __builtin_popcountll(nb[i * words + w] & alive[w]);
+      if (degree < best_degree) best_degree = degree, best = i;
+    }
+    perm[step] = best;
+    bit_clear(alive, best);
+    const uint64_t *nb_best = nb + best * words;
+    for (int i = 0; i < n; i++) { /* elimination joins the neighbours of best */
+      if (!bit_get(alive, i) || !bit_get(nb_best, i)) continue;
+      for (size_t w = 0; w < words; w++) nb[i * words + w] |= nb_best[w] & alive[w];
+      bit_clear(nb + i * words, i);
+    }
+  }
+}
+
 void lu_solve(const double *restrict lu, int n, const int *restrict piv, double *restrict b) {
-  const int *off = piv + n, *seg = piv + 3 * n + 1;
+  const int *off = piv + n, *idx = piv + 3 * n + 1;
   for (int k = 0; k < n; k++) {
     int p = piv[k];
     if (p != k) {
@@ -83,19 +117,13 @@ void lu_solve(const double *restrict lu, int n, const int *restrict piv, double 
   for (int j = 0; j < n; j++) { /* L y = P b, column by column */
     const double *cj = lu + (size_t)j * n;
     double x = b[j];
-    for (int r = off[j]; r < off[j + 1]; r += 2) {
-      int e = seg[r + 1];
-#pragma omp simd
-      for (int i = seg[r]; i <= e; i++) b[i] -= x * cj[i];
-    }
+    if (x == 0.0) continue;
+    for (int q = off[j]; q < off[j + 1]; q++) b[idx[q]] -= x * cj[idx[q]];
   }
   for (int j = n - 1; j >= 0; j--) { /* U x = y; the diagonal holds 1/U_jj */
     const double *cj = lu + (size_t)j * n;
     double x = b[j] *= cj[j];
-    for (int r = off[n + j]; r < off[n + j + 1]; r += 2) {
-      int e = seg[r + 1];
-#pragma omp simd
-      for (int i = seg[r]; i <= e; i++) b[i] -= x * cj[i];
-    }
+    if (x == 0.0) continue;
+    for (int q = off[n + j]; q < off[n + j + 1]; q++) b[idx[q]] -= x * cj[idx[q]];
   }
 }

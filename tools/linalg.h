@@ -1,14 +1,17 @@
-/* Dense linear algebra for the stiff integrators: LU factorisation with partial pivoting and the
- * triangular solves that reuse it. Matrices are column-major (a[j*n+i] = A_ij) so that every inner
- * loop runs over contiguous memory and vectorises. */
+/* Linear algebra for the stiff integrators: LU factorisation with partial pivoting of a dense
+ * column-major matrix (a[j*n+i] = A_ij, so that the inner loops run over contiguous memory and
+ * vectorise), the triangular solves that reuse it and skip its zeros, and a fill-reducing order. */
 #ifndef VF_LINALG_H
 #define VF_LINALG_H
+
+#include <stdint.h>
 
 /* Factorises the n x n column-major a in place into L (unit lower, below the diagonal) and U
  * (on and above it, with the diagonal stored as 1/U_kk: lu_solve then multiplies instead of
  * dividing). piv has LU_IWORK(n) entries: piv[k] is the row swapped with row k at step k, then
- * come the runs of non-zero rows of each column of L and of U, with which lu_solve skips the zeros
- * of sparse (e.g. banded or arrow-shaped) matrices; lu_factor skips them as well. Returns 0, or
+ * come the rows of the non-zeros of each column of L and of U, with which lu_solve touches only
+ * those (sparse matrices in a fill-reducing order, lu_min_degree_order, have a few per column);
+ * lu_factor skips the zeros below the last non-zero of each column. Returns 0, or
  * 1 + the index of the first zero (or non-finite) pivot when the matrix is singular (a is then left
  * partly factorised). */
 #define LU_IWORK(n) ((n) * (n) + 4 * (n) + 1)
@@ -16,5 +19,14 @@ int lu_factor(double *a, int n, int *piv);
 
 /* Solves A x = b with the factors from lu_factor; b is overwritten by x. */
 void lu_solve(const double *lu, int n, const int *piv, double *b);
+
+/* An order of the rows and columns of a sparse matrix that keeps its LU factors sparse: minimum
+ * degree on the symmetrised pattern of the n x n a (either layout; Tinney & Walker's scheme 2), the
+ * variable with the fewest remaining neighbours eliminated first, its neighbours then joined
+ * together. perm[i] is the original index of row and column i of the reordered matrix. Variables
+ * coupled to everything (a metric) go last: eliminated first, they would fill whole rows and
+ * columns. work has LU_ORDER_WORK(n) entries. */
+#define LU_ORDER_WORK(n) (((size_t)(n) + 1) * (((size_t)(n) + 63) / 64))
+void lu_min_degree_order(const double *a, int n, int *perm, uint64_t *work);
 
 #endif

@@ -8,7 +8,9 @@
  * size stays constant as long as possible (quasi-constant step size: changing h rescales the
  * differences), J is reused over many steps and refreshed only when Newton converges too slowly,
  * its LU factors are kept while h/((1-kappa) gamma) changes by less than LU_REUSE, and the order
- * goes up or down by one when that allows a larger step. The local error is erconst_k |d|. */
+ * goes up or down by one when that allows a larger step. The local error is erconst_k |d|. The
+ * iteration matrix is factorised with its rows and columns in a fill-reducing order, found from the
+ * pattern of J each time J is evaluated (lu_min_degree_order). */
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -27,8 +29,12 @@ static const double gam[MAXK] = {1.0, 3.0 / 2, 11.0 / 6, 25.0 / 12, 137.0 / 60};
 struct ndf15 {
   double *dif;  /* (MAXK + 2) columns of n: backward differences, in units of the step hdif */
   double *y, *ynew, *pred, *psi, *d, *del, *w, *f0;
-  double *J, *M; /* Jacobian and LU factors of the iteration matrix */
+  double *J, *M; /* Jacobian and LU factors of the iteration matrix (in the order perm) */
   int *piv;
+  int *perm;           /* row and column i of M are those of variable perm[i] */
+  int perm_valid;      /* perm was found for the current J */
+  uint64_t *order_work;
+  double *b_perm;      /* a right-hand side in the order perm */
   double hdif;      /* |h| the differences are scaled to */
   double absh;      /* |h| proposed for the next step */
   int k;            /* order proposed for the next step */
@@ -49,19 +55,23 @@ static double erconst(int k) { return kappa[k - 1] * gam[k - 1] + 1.0 / (k + 1);
 static void *ndf_alloc(int n_max, vf_err *err) {
   struct ndf15 *s = vf_calloc(1, sizeof(*s), err);
   if (s == NULL) return NULL;
-  size_t nd = (size_t)n_max * (MAXK + 2 + 8) + 2 * (size_t)n_max * n_max;
-  s->mem = vf_calloc(nd * sizeof(double) + (size_t)LU_IWORK(n_max) * sizeof(int), 1, err);
+  size_t nd = (size_t)n_max * (MAXK + 2 + 9) + 2 * (size_t)n_max * n_max;
+  size_t n_words = LU_ORDER_WORK(n_max);
+  s->mem = vf_calloc(nd * sizeof(double) + n_words * sizeof(uint64_t) +
+                         ((size_t)LU_IWORK(n_max) + n_max) * sizeof(int), 1, err);
   if (s->mem == NULL) {
     free(s);
     return NULL;
   }
   double *p = s->mem;
   s->dif = p, p += (size_t)n_max * (MAXK + 2);
-  double **v[8] = {&s->y, &s->ynew, &s->pred, &s->psi, &s->d, &s->del, &s->w, &s->f0};
-  for (int i = 0; i < 8; i++) *v[i] = p, p += n_max;
+  double **v[9] = {&s->y, &s->ynew, &s->pred, &s->psi, &s->d, &s->del, &s->w, &s->f0, &s->b_perm};
+  for (int i = 0; i < 9; i++) *v[i] = p, p += n_max;
   s->J = p, p += (size_t)n_max * n_max;
   s->M = p, p += (size_t)n_max * n_max;
-  s->piv = (int *)p;
+  s->order_work = (uint64_t *)p;
+  s->piv = (int *)(s->order_work + n_words);
+  s->perm = s->piv + LU_IWORK(n_max);
   return s;
 }
 
@@ -117,6 +127,7 @@ static int ndf_start(void *state, struct ode_ctx *ctx, double t0, const double *
   memcpy(s->y, y0, n * sizeof(double));
   ode_weights(ctx, y0, y0, s->w);
   VF_TRY(err, ode_jacobian(ctx, t0, y0, s->f0, h, s->w, s->J, 0, err));
+  s->perm_valid = 0;
   memset(s->dif, 0, (size_t)n * (MAXK + 2) * sizeof(double));
   for (int i = 0; i < n; i++) s->dif[i] = h * s->f0[i];
   s->hdif = s->absh = fabs(h);
@@ -134,8 +145,15 @@ static int ndf_start(void *state, struct ode_ctx *ctx, double t0, const double *
 static int factorise(struct ndf15 *s, struct ode_ctx *ctx, double hinvGak, int force) {
   if (s->lu_valid && !force && fabs(hinvGak / s->lu_hinvGak - 1.0) <= LU_REUSE) return 0;
   int n = ctx->sys.n;
-  for (int j = 0; j < n; j++)
-    for (int i = 0; i < n; i++) s->M[j * n + i] = -hinvGak * s->J[i * n + j];
+  if (!s->perm_valid) {
+    lu_min_degree_order(s->J, n, s->perm, s->order_work);
+    s->perm_valid = 1;
+  }
+  const int *perm = s->perm;
+  for (int j = 0; j < n; j++) {
+    const double *J_col = s->J + perm[j]; /* J is row-major: J_ab = J[a n + b] */
+    for (int i = 0; i < n; i++) s->M[j * n + i] = -hinvGak * J_col[(size_t)perm[i] * n];
+  }
   for (int i = 0; i < n; i++) s->M[i * n + i] += 1.0;
   ctx->stats.n_lu++;
   int sing = lu_factor(s->M, n, s->piv);
@@ -159,7 +177,9 @@ static int newton(struct ndf15 *s, struct ode_ctx *ctx, double t_new, double hin
   for (int iter = 1; iter <= MAXIT; iter++) {
     VF_TRY(err, ode_rhs(ctx, t_new, ynew, s->del, err));
     for (int i = 0; i < n; i++) s->del[i] = hinvGak * s->del[i] - (s->psi[i] + s->d[i]);
-    lu_solve(s->M, n, s->piv, s->del);
+    for (int i = 0; i < n; i++) s->b_perm[i] = s->del[s->perm[i]];
+    lu_solve(s->M, n, s->piv, s->b_perm);
+    for (int i = 0; i < n; i++) s->del[s->perm[i]] = s->b_perm[i];
     if (rc != 1.0)
       for (int i = 0; i < n; i++) s->del[i] *= scale;
     double newnrm = ode_norm(n, s->del, s->w);
@@ -239,6 +259,7 @@ static int ndf_step(void *state, struct ode_ctx *ctx, double t_end, double *t, d
       if (!s->j_current || !ctx->jac_last_full) { /* a grouped J may miss entries: then a full one */
         VF_TRY(err, ode_rhs(ctx, *t, s->y, s->f0, err));
         VF_TRY(err, ode_jacobian(ctx, *t, s->y, s->f0, h, s->w, s->J, s->j_current, err));
+        s->perm_valid = 0;
         s->j_current = 1;
         s->lu_valid = 0;
         continue;
