@@ -50,7 +50,8 @@ struct species_type {
 
   /* -- added for the field species (VFDM, SFDM); all may be NULL -- */
   /* Initial bracket of the shooting parameter around shoot_get's guess (the root finder may widen
-   * it). The field species use p = ln(rho_ini / rho_guess), with a residual close to e^(p-root)-1. */
+   * it). The field species use p = ln(rho_ini / rho_guess), with a residual close to e^(p-root)-1,
+   * on which the background takes secant steps before any bracketing. */
   int (*shoot_bracket)(const void *data, double *param_lo, double *param_hi);
   /* Column values that need the whole state at this time (H, rho_tot): used instead of
    * bg_column_value when non-NULL. y are the species' variables at pt. */

@@ -196,18 +196,50 @@ static int shoot_residual(double param, void *p, double *residual, vf_err *err) 
   return VF_OK;
 }
 
-/* Tunes one shooting species' initial parameter, the others fixed. `wide` uses the species' own
- * bracket (shoot_bracket) when it has one, else a narrow one around the current value; either is
- * widened until it brackets the root. */
+/* A species with shoot_bracket has a residual close to e^(p - root) - 1, so g = ln(1 + residual) is
+ * close to p - root: secant steps on g from the guess, the first with slope 1. *done = 1 when the
+ * residual is below SHOOT_TOL within SHOOT_SECANT_MAX integrations (else the bracketing takes over,
+ * to SHOOT_TOL in the parameter, which is the same). */
+#define SHOOT_TOL 1e-10
+#define SHOOT_SECANT_MAX 8
+static int shoot_secant(struct shoot_params *sp, double guess, int *done, vf_err *err) {
+  *done = 0;
+  double p = guess, p_old = NAN, g_old = NAN;
+  for (int it = 0; it < SHOOT_SECANT_MAX; it++) {
+    double r;
+    VF_TRY(err, shoot_residual(p, sp, &r, err));
+    if (fabs(r) < SHOOT_TOL) {
+      *done = 1;
+      return VF_OK;
+    }
+    if (!(r > -1.) || !isfinite(r)) return VF_OK;
+    double g = log1p(r), slope = it == 0 ? 1. : (g - g_old) / (p - p_old);
+    if (!(slope > 0.1 && slope < 10.)) return VF_OK; /* not the expected shape */
+    p_old = p;
+    g_old = g;
+    p -= g / slope;
+  }
+  return VF_OK;
+}
+
+/* Tunes one shooting species' initial parameter, the others fixed: by secant steps (shoot_secant)
+ * when the species gives a bracket, else, or when they fail, by a bracket, `wide` the species' own
+ * (shoot_bracket) when it has one, else a narrow one around the current value, widened until it
+ * brackets the root. */
 static int shoot_one(struct background *ba, int s, int wide, vf_err *err) {
   const struct species_type *type = ba->type[s];
   double guess;
   type->shoot_get(ba->data[s], &guess);
   struct shoot_params sp = {ba, s};
+  if (type->shoot_bracket != NULL) {
+    int done;
+    VF_TRY(err, shoot_secant(&sp, guess, &done, err));
+    if (done) return VF_OK; /* the last integration was at the root: the parameter is set */
+  }
   double lo = guess - 0.05 * fabs(guess) - 1e-3, hi = guess + 0.05 * fabs(guess) + 1e-3, f_lo, f_hi, root;
   if (wide && type->shoot_bracket != NULL) type->shoot_bracket(ba->data[s], &lo, &hi);
   if (root_expand(shoot_residual, &sp, &lo, &hi, &f_lo, &f_hi, -HUGE_VAL, HUGE_VAL, 0, 0, err) != VF_OK ||
-      root_brent_f(shoot_residual, &sp, lo, f_lo, hi, f_hi, 0., 1e-10, 0, &root, NULL, err) != VF_OK) {
+      root_brent_f(shoot_residual, &sp, lo, f_lo, hi, f_hi, 0., SHOOT_TOL, 0, &root, NULL, err) != VF_OK) {
     char reason[300];
     vf_err_reason(err, reason, sizeof reason);
     VF_FAIL(err, "shooting for the abundance of '%s' did not converge (initial guess %g): %s", type->name, guess,
