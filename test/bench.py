@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+"""make bench: wall and CPU seconds and peak memory of each benchmark case, to the millisecond.
+
+Cases: test/bench/<case>.ini on top of test/bench/cosmology.ini. Each case runs RUNS times; the
+fastest run (wall) is reported with its CPU time, and the largest peak memory of all runs. The
+issue targets are in the README; the SFDM one is a ratio, printed at the end.
+usage: test/bench.py [class binary] (default ./class; CLASS_BIN in the environment also works)
+"""
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+CASES = ["lcdm", "vfdm3", "vfdm-light", "sfdm"]
+RUNS = 5
+
+
+def run_once(binary, case, tmp):
+    """(wall s, CPU s, peak MiB, first error line or None) of one run. The wall time is taken here
+    (to the millisecond); CPU time and peak memory come from /usr/bin/time, whose own small process
+    is the one that starts the binary (a child of this interpreter would count its pages)."""
+    timing = os.path.join(tmp, "time")
+    args = ["/usr/bin/time", "-f", "%U %S %M", "-o", timing, binary, "test/bench/cosmology.ini",
+            "test/bench/%s.ini" % case]
+    start = time.perf_counter()
+    proc = subprocess.run(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    wall = time.perf_counter() - start
+    user, system, peak_kib = open(timing).read().split()[-3:]
+    err = proc.stderr.decode(errors="replace")
+    error = next((line[7:90] for line in err.splitlines() if line.startswith("Error")), None)
+    if error is None and proc.returncode != 0:
+        error = "exit status %d" % proc.returncode
+    return wall, float(user) + float(system), float(peak_kib) / 1024.0, error
+
+
+def main():
+    binary = sys.argv[1] if len(sys.argv) > 1 else os.environ.get("CLASS_BIN", "./class")
+    os.makedirs("output", exist_ok=True)
+    print("%-12s %10s %10s %12s  %s" % ("case", "wall [s]", "CPU [s]", "peak [MiB]", "status"))
+    best = {}
+    tmp = tempfile.mkdtemp()
+    for case in CASES:
+        runs = [run_once(binary, case, tmp) for _ in range(RUNS)]
+        wall, cpu, _, _ = min(runs)
+        peak = max(r[2] for r in runs)
+        errors = [r[3] for r in runs if r[3] is not None]
+        best[case] = wall
+        status = "error: " + errors[0] if errors else "ok"
+        print("%-12s %10.3f %10.3f %12.1f  %s" % (case, wall, cpu, peak, status))
+    os.remove(os.path.join(tmp, "time"))
+    os.rmdir(tmp)
+    print("sfdm / lcdm wall: %.2f" % (best["sfdm"] / best["lcdm"]))
+
+
+if __name__ == "__main__":
+    main()
