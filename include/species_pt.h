@@ -53,6 +53,9 @@ struct pt_adiabatic {
   double delta_ur, theta_ur, shear_ur, F3_ur;
 };
 
+/* Room for a species' own background quantities at the mode's time (species_pt.at_time). */
+#define PT_SPECIES_BG 16
+
 /* Everything a species sees of its mode at time tau. Filled by the driver; read-only for species. */
 struct pt_mode {
   const struct background *ba;
@@ -67,6 +70,7 @@ struct pt_mode {
   struct pt_approx ap;
   struct pt_metric mt;
   int offset[BG_MAX_SPECIES]; /* first variable of species i in the state vector, -1 if none */
+  double species_bg[BG_MAX_SPECIES][PT_SPECIES_BG]; /* species_pt.at_time at tau */
 };
 
 struct species_pt {
@@ -121,6 +125,11 @@ struct species_pt {
   /* Modes per decade the species needs at k (1/Mpc), e.g. around a Jeans scale where its spectra
    * change fast; the k list takes the largest of these and its own density. May be NULL. */
   double (*k_density)(const struct background *ba, int is, double k);
+  /* The species' own background quantities at m->tau (at most PT_SPECIES_BG doubles into bg), for
+   * its other functions to read from m->species_bg[is]: the driver calls it whenever the mode's
+   * time changes, instead of each function computing them again (the fields' sin and cos of
+   * theta). May be NULL. */
+  void (*at_time)(const struct pt_mode *m, int is, double *bg);
 };
 
 #endif

@@ -74,6 +74,10 @@ static int set_time(struct pt_mode_workspace *w, double tau, vf_err *err) {
   w->tau_set = NAN; /* until the new values are complete */
   w->m.tau = tau;
   VF_TRY(err, pt_time_at(w->pt, w->ba, tau, &w->m.bg, &w->m.tp, &w->hint, err));
+  for (int s = 0; s < w->ba->n_species; s++) {
+    const struct species_pt *spt = w->ba->type[s]->pt;
+    if (spt != NULL && spt->at_time != NULL) spt->at_time(&w->m, s, w->m.species_bg[s]);
+  }
   w->tau_set = tau;
   return VF_OK;
 }

@@ -209,12 +209,22 @@ struct sfdm_pt_background {
   double rho, sin_t, cos_t, one_m_cos, kappa;
 };
 
-static void sfdm_pt_background_at(const struct pt_mode *m, int is, struct sfdm_pt_background *b) {
+/* species_pt.at_time: the above once per time of the mode */
+static void sfdm_pt_at_time(const struct pt_mode *m, int is, double *bg) {
   const struct sfdm *self = m->ba->data[is];
-  b->rho = m->bg.rho[is];
-  field_trig_cut_1mc(m->bg.var[m->ba->var_offset[is] + SFDM_THETA], self->theta_cutoff, &b->sin_t, &b->cos_t,
-                     &b->one_m_cos); /* eq. stiff_trig */
-  b->kappa = m->k2 / (2. * self->m * m->bg.a * m->bg.conf_H);
+  struct sfdm_pt_background b;
+  b.rho = m->bg.rho[is];
+  field_trig_cut_1mc(m->bg.var[m->ba->var_offset[is] + SFDM_THETA], self->theta_cutoff, &b.sin_t, &b.cos_t,
+                     &b.one_m_cos); /* eq. stiff_trig */
+  b.kappa = m->k2 / (2. * self->m * m->bg.a * m->bg.conf_H);
+  memcpy(bg, &b, sizeof b);
+}
+
+_Static_assert(sizeof(struct sfdm_pt_background) <= PT_SPECIES_BG * sizeof(double), "PT_SPECIES_BG too small");
+
+/* the field's background at the mode's time, as at_time left it */
+static void sfdm_pt_background_at(const struct pt_mode *m, int is, struct sfdm_pt_background *b) {
+  memcpy(b, m->species_bg[is], sizeof *b);
 }
 
 static int sfdm_pt_n_vars(const struct pt_precision *pr) {
@@ -330,6 +340,7 @@ static const struct species_pt sfdm_pt = {
     .columns = sfdm_pt_columns,
     .can_start = sfdm_pt_can_start,
     .k_density = sfdm_pt_k_density,
+    .at_time = sfdm_pt_at_time,
 };
 
 const struct species_type species_sfdm = {

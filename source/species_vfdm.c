@@ -493,7 +493,7 @@ struct vfdm_pt_background {
   double sigma_A_plus;           /* sigma_A + 2 a rho_A sin(theta) / m (from Sigma_A), 1/Mpc */
 };
 
-static void vfdm_pt_background_at(const struct pt_mode *m, int is, struct vfdm_pt_background *b) {
+static void vfdm_pt_background_now(const struct pt_mode *m, int is, struct vfdm_pt_background *b) {
   const struct vfdm *self = m->ba->data[is];
   const double *var = m->bg.var + m->ba->var_offset[is];
   double ma = self->m * m->bg.a;
@@ -508,6 +508,20 @@ static void vfdm_pt_background_at(const struct pt_mode *m, int is, struct vfdm_p
   double g, g_theta;
   vfdm_shear_switch(self, var[VFDM_THETA], &g, &g_theta);
   b->sigma_A_plus = var[VFDM_SIGMA_RES] + (g < 1. ? 2. * m->bg.a * b->rho * b->sin_t * (1. - g) / self->m : 0.);
+}
+
+_Static_assert(sizeof(struct vfdm_pt_background) <= PT_SPECIES_BG * sizeof(double), "PT_SPECIES_BG too small");
+
+/* species_pt.at_time: the above, once per time of the mode */
+static void vfdm_pt_at_time(const struct pt_mode *m, int is, double *bg) {
+  struct vfdm_pt_background b;
+  vfdm_pt_background_now(m, is, &b);
+  memcpy(bg, &b, sizeof b);
+}
+
+/* the field's background at the mode's time, as at_time left it */
+static void vfdm_pt_background_at(const struct pt_mode *m, int is, struct vfdm_pt_background *b) {
+  memcpy(b, m->species_bg[is], sizeof *b);
 }
 
 static int vfdm_pt_n_vars(const struct pt_precision *pr) {
@@ -872,6 +886,7 @@ static const struct species_pt vfdm_pt = {
     .eta_prime = vfdm_pt_eta_prime,
     .can_start = vfdm_pt_can_start,
     .k_density = vfdm_pt_k_density,
+    .at_time = vfdm_pt_at_time,
     .approx_time = vfdm_pt_approx_time,
     .early_approx_until = vfdm_pt_early_until,
 };

@@ -263,6 +263,7 @@ static void adiabatic_start(void) {
     }
     CHECK(pt_time_at(&r.pt, &r.ba, tau, &m.bg, &m.tp, &hint, &err) == VF_OK, "time: %s", err.msg);
     m.tau = tau;
+    if (spt->at_time != NULL) spt->at_time(&m, vf, m.species_bg[vf]); /* as the driver does at each time */
     struct pt_adiabatic ic = {.frac_nu = r.ba.type[r.ba.index_ur] ? m.bg.rho_ur / (m.bg.rho_ur + m.bg.rho_g) : 0};
     ic.eta = 1. - (tau * m.k) * (tau * m.k) * (5. + 4. * ic.frac_nu) / (12. * (15. + 4. * ic.frac_nu));
     ic.delta_g = -(tau * m.k) * (tau * m.k) / 3.;
