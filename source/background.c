@@ -225,8 +225,9 @@ static int shoot_secant(struct shoot_params *sp, double guess, int *done, vf_err
 /* Tunes one shooting species' initial parameter, the others fixed: by secant steps (shoot_secant)
  * when the species gives a bracket, else, or when they fail, by a bracket, `wide` the species' own
  * (shoot_bracket) when it has one, else a narrow one around the current value, widened until it
- * brackets the root. */
-static int shoot_one(struct background *ba, int s, int wide, vf_err *err) {
+ * brackets the root. *at_root = 1 when the table holds the integration at the parameter set. */
+static int shoot_one(struct background *ba, int s, int wide, int *at_root, vf_err *err) {
+  *at_root = 0;
   const struct species_type *type = ba->type[s];
   double guess;
   type->shoot_get(ba->data[s], &guess);
@@ -234,7 +235,8 @@ static int shoot_one(struct background *ba, int s, int wide, vf_err *err) {
   if (type->shoot_bracket != NULL) {
     int done;
     VF_TRY(err, shoot_secant(&sp, guess, &done, err));
-    if (done) return VF_OK; /* the last integration was at the root: the parameter is set */
+    *at_root = done; /* the last integration was at the root: the parameter is set */
+    if (done) return VF_OK;
   }
   double lo = guess - 0.05 * fabs(guess) - 1e-3, hi = guess + 0.05 * fabs(guess) + 1e-3, f_lo, f_hi, root;
   if (wide && type->shoot_bracket != NULL) type->shoot_bracket(ba->data[s], &lo, &hi);
@@ -252,16 +254,17 @@ static int shoot_one(struct background *ba, int s, int wide, vf_err *err) {
 /* Tunes each shooting species' initial parameter until its abundance today is the input. Each
  * species is tuned with the others fixed; when several shoot (VFDM and SFDM together), each
  * changes the expansion the others saw, so the sweep is repeated until every residual is below
- * 1e-8 (relative error of Omega today). */
-static int shoot(struct background *ba, vf_err *err) {
+ * 1e-8 (relative error of Omega today). *integrated = 1 when the table holds the final run. */
+static int shoot(struct background *ba, int *integrated, vf_err *err) {
   int n_shooting = 0;
   for (int s = 0; s < ba->n_species; s++) n_shooting += ba->type[s]->shoot_get != NULL;
   double worst = 0;
   for (int sweep = 0; sweep < 20; sweep++) {
     for (int s = 0; s < ba->n_species; s++)
-      if (ba->type[s]->shoot_get != NULL) VF_TRY(err, shoot_one(ba, s, sweep == 0, err));
+      if (ba->type[s]->shoot_get != NULL) VF_TRY(err, shoot_one(ba, s, sweep == 0, integrated, err));
     if (n_shooting <= 1) return VF_OK;
     VF_TRY(err, integrate(ba, err));
+    *integrated = 1;
     worst = 0;
     for (int s = 0; s < ba->n_species; s++) {
       if (ba->type[s]->shoot_get == NULL) continue;
@@ -283,9 +286,9 @@ static int all_integrations(struct background *ba, vf_err *err) {
   /* The shear today is known only after integrating; two passes close the budget to ~1e-12. */
   for (int pass = 0; pass < 3; pass++) {
     VF_TRY(err, close_budget(ba, Omega_shear, err));
-    if (has_shooting)
-      VF_TRY(err, shoot(ba, err));
-    VF_TRY(err, integrate(ba, err));
+    int integrated = 0;
+    if (has_shooting) VF_TRY(err, shoot(ba, &integrated, err));
+    if (!integrated) VF_TRY(err, integrate(ba, err));
     struct bg_point now;
     VF_TRY(err, fill_point(ba, 0., ba->col + (ba->n - 1) * ba->n_col + BI_N_FIXED, &now, err));
     double new_shear = now.rho_shear / (ba->H0 * ba->H0);
