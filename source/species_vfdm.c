@@ -78,13 +78,11 @@
  * reaches FIELD_Y_START_MAX, if earlier); before, they are the super-horizon attractor series
  * (vfdm_pt_attractor, relative error ~ (k tau)^10 and y^5) of the current eta, evaluated
  * algebraically (the early approximation, vfdm_pt_early_until), so the start of the mode does not
- * matter. Integrating them early does harm: delta_A is a cancellation of the O(1)-to-O(1/y)
- * variables down to O((k tau)^2), and integration errors along the solution delta_L1 ∝ a
+ * matter. Integrating them early does harm: integration errors along the solution delta_L1 ∝ a
  * (delta rho_A / rho_A ∝ a^3) grow like a relative to the attractor until horizon entry.
  * Measured at 1e-24 eV, gamma_k = 0, default precision, max |dP/P| where P/P_LCDM >= 0.1 (near the
- * cut-off), against 0.05: 0.26 % (0.003), 0.059 % (0.01), 0.025 % (0.03), 0.029 % (0.1); the modes
- * started ten times earlier with 0.05: 0.004 % (with 0.01: 0.097 %; 0.26 % when the field was
- * integrated from the start). */
+ * cut-off), against 0.05: 0.13 % (0.003), 0.073 % (0.01), 0.023 % (0.03), 0.030 % (0.1); the modes
+ * started ten times earlier with 0.05: 0.003 % (with 0.01: 0.075 %). */
 #define VFDM_START_K_OVER_AH_DEFAULT 0.05
 /* Without the metric shear (vf_geometry = frw) the modes have no adiabatic attractor, and P depends
  * on when they start. On the series of vfdm_pt_attractor the field's momentum is
