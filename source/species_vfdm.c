@@ -474,7 +474,8 @@ enum { VFDM_DELTA_L0, VFDM_DELTA_L1, VFDM_DELTA_T0, VFDM_DELTA_T1, VFDM_N_PT_VAR
  * O(eta) to O(eta kappa/y) terms, cancelling to O((k tau)^2 eta): the integration error of delta_L0,
  * relative to itself, became a much larger relative error of delta rho_A, theta_A and the shear,
  * fed into h', eta' and the neutrino shear. In u_L0, u_T0 the eta terms cancel analytically
- * (vfdm_pt_fluid, vfdm_pt_derivs); u_L0 and u_T0 are O((k tau)^2 eta) themselves. */
+ * (vfdm_pt_fluid, vfdm_pt_derivs): u_L0 and u_T0 have no O(eta) part, and the fluid variables
+ * they make are O((k tau)^2 eta) term by term. */
 enum { VFDM_U_L0 = VFDM_DELTA_L0, VFDM_U_T0 = VFDM_DELTA_T0 };
 static const char *const vfdm_pt_var_names[VFDM_N_PT_VARS] = {"delta0L_vf+4eta(1+4kappa/y)", "delta1L_vf",
                                                                "delta0T_vf+2eta", "delta1T_vf"};
