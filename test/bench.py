@@ -36,6 +36,8 @@ def run_once(binary, case, tmp):
 
 def main():
     binary = sys.argv[1] if len(sys.argv) > 1 else os.environ.get("CLASS_BIN", "./class")
+    if not os.access("/usr/bin/time", os.X_OK):
+        sys.exit("make bench needs /usr/bin/time for CPU time and peak memory (Debian package 'time')")
     os.makedirs("output", exist_ok=True)
     print("%-12s %10s %10s %12s  %s" % ("case", "wall [s]", "CPU [s]", "peak [MiB]", "status"))
     best = {}
