@@ -21,10 +21,11 @@ from libc.stdlib cimport calloc, free
 
 import numbers
 import os
-import re
 import tempfile
 
 import numpy as np
+
+from classfile import column_titles  # python/classfile.py, beside this module
 
 __version__ = "0.1.0"
 
@@ -63,20 +64,10 @@ def format_value(value):
     return str(value)
 
 
-_TITLE = re.compile(r"(\d+):(.*?)(?=\s+\d+:|\s*$)")
-
-
 def read_table(path):
     """A CLASS-format output file as a dict of numpy arrays keyed by its column names (the last
-    header line, written `N:name`). Returns {} for a file without rows."""
-    names = None
-    with open(path) as f:
-        for line in f:
-            if not line.startswith("#"):
-                break
-            found = _TITLE.findall(line[1:])
-            if found:
-                names = [name.strip() for _, name in found]
+    header line, written `N:name`: classfile.column_titles). Returns {} for a file without rows."""
+    names = column_titles(path)
     data = np.loadtxt(path, comments="#", ndmin=2)
     if names is None:
         names = [str(i) for i in range(data.shape[1])]
