@@ -333,10 +333,16 @@ static void file_path(const struct anisotropy *an, char *path, size_t size, cons
   snprintf(path, size, "%s%s%s.dat", root, zpart, what);
 }
 
-
-static void jeans_header(FILE *f, const struct anisotropy *an) {
+/* The header lines after each file's own: the k range, the Jeans scales, and the column titles up
+ * to k; returns the number of the next column. */
+static int k_header(FILE *f, const struct anisotropy *an, const struct spectra *sp, int n_out) {
+  fprintf(f, "# for k=%g to %g h/Mpc,\n", exp(sp->ln_k[0]) / an->h, exp(sp->ln_k[sp->n_k - 1]) / an->h);
+  fprintf(f, "# number of wavenumbers equal to %d\n", n_out);
   for (int j = 0; j < an->n_fields; j++)
     fprintf(f, "# Jeans scale of the field %d: k_J = a_osc sqrt(m H_osc) = %.6g h/Mpc\n", j + 1, an->k_J[j] / an->h);
+  fprintf(f, "#");
+  outfile_title(f, 1, "k (h/Mpc)");
+  return 2;
 }
 
 static int write_multipoles(const struct anisotropy *an, const char *root, int headers, int iz, vf_err *err) {
@@ -355,12 +361,7 @@ static int write_multipoles(const struct anisotropy *an, const char *root, int h
     fprintf(f, "# by Gauss-Legendre quadrature at %d angles (mu = ", an->n_nodes);
     for (int i = 0; i < an->n_nodes; i++) fprintf(f, "%s%.6f", i ? ", " : "", an->mu[i]);
     fprintf(f, "); P(k,gamma_k) = sum_l P_l(k) L_l(cos gamma_k)\n");
-    fprintf(f, "# for k=%g to %g h/Mpc,\n", exp(sp->ln_k[0]) / an->h, exp(sp->ln_k[sp->n_k - 1]) / an->h);
-    fprintf(f, "# number of wavenumbers equal to %d\n", n_out);
-    jeans_header(f, an);
-    fprintf(f, "#");
-    int col = 1;
-    outfile_title(f, col++, "k (h/Mpc)");
+    int col = k_header(f, an, sp, n_out);
     for (int l = 0; l <= an->l_max; l += 2) {
       char title[32];
       snprintf(title, sizeof title, "P_%d (Mpc/h)^3", l);
@@ -394,12 +395,7 @@ static int write_fit(const struct anisotropy *an, const char *root, int headers,
                "z=%g\n",
             an->z[iz]);
     fprintf(f, "# residual(gamma_k) = P(k,gamma_k) / fit - 1 at each angle of gamma_k\n");
-    fprintf(f, "# for k=%g to %g h/Mpc,\n", exp(sp->ln_k[0]) / an->h, exp(sp->ln_k[sp->n_k - 1]) / an->h);
-    fprintf(f, "# number of wavenumbers equal to %d\n", n_out);
-    jeans_header(f, an);
-    fprintf(f, "#");
-    int col = 1;
-    outfile_title(f, col++, "k (h/Mpc)");
+    int col = k_header(f, an, sp, n_out);
     outfile_title(f, col++, "P(pi/2) (Mpc/h)^3");
     outfile_title(f, col++, "g");
     for (int ia = 0; ia < an->n_angles; ia++) {
