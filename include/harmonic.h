@@ -28,11 +28,27 @@ struct harmonic {
   int limber_points;   /* chi nodes of the Limber integrals (precision key) */
 };
 
+/* The ordered pairs (X at l, Y at l') of the couplings of an anisotropic run, l' = l + dl, dl = 0, 2, 4;
+ * p is the lensing potential. */
+enum { HC_TT, HC_EE, HC_PP, HC_TE, HC_ET, HC_TP, HC_PT, HC_EP, HC_PE, HC_N };
+#define HC_N_DL 3 /* dl = 0, 2, 4 */
+extern const char *const harmonic_coupling_name[HC_N]; /* "tt", "ee", ... */
+
 /* Reads the precision keys. */
 int harmonic_read(struct harmonic *hr, struct ini *ini, vf_err *err);
 int harmonic_init(struct harmonic *hr, const struct background *ba, const struct thermodynamics *th,
                   const struct perturbations *pt, const struct transfer *tr, const struct primordial *pm,
                   int l_max_pp, vf_err *err);
 void harmonic_free(struct harmonic *hr);
+/* The couplings I_l,l+dl^XY = 4 pi int dq/q P_R Delta_l^X Delta_l+dl^Y of one angle's transfer
+ * functions for 2 <= l <= l_top - dl, into I[pair][dl/2][l] (arrays of l_top + 1, zero elsewhere;
+ * NULL for a pair whose types were not computed). The transfer stage must have sampled l + 2 and
+ * l + 4 with its l up to l_top (transfer.h: l_neighbours_top). Sampled where tr samples l, splined
+ * in l (of l_m(l_m + 1) I, l_m = l + dl/2) to every l. The lensing potential at l' >= l_switch_limber
+ * comes from Limber's approximation at k = sqrt((l + 1/2)(l' + 1/2))/chi: the smooth kernel makes
+ * Delta_l^phi and Delta_l'^phi the same integral over chi to leading order in 1/l. */
+int harmonic_couplings(const struct harmonic *hr_settings, const struct background *ba,
+                       const struct thermodynamics *th, const struct perturbations *pt, const struct transfer *tr,
+                       const struct primordial *pm, int l_top, double *I[HC_N][HC_N_DL], vf_err *err);
 
 #endif

@@ -50,6 +50,8 @@ struct transfer {
   double *delta;           /* [(type * n_l + il) * n_q + iq] (zero where not computed) */
   double tau_0, tau_star;
   int index_angle;         /* the angle of the modes whose sources were integrated */
+  int l_neighbours_top;    /* set by the caller (0 after transfer_read): l + 2 and l + 4 are sampled
+                              too for the sampled l up to this one (the couplings of an anisotropic run) */
   /* temperature contributions (CLASS's key: tsw, eisw, lisw, dop, pol; all by default), the
    * early and late ISW split at early/late isw redshift (CLASS's default 50) */
   int switch_sw, switch_eisw, switch_lisw, switch_dop, switch_pol;

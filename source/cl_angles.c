@@ -9,27 +9,44 @@
 
 #include "quad.h"
 
-int cl_angles_read(struct cl_angles *ca, struct ini *ini, int active, vf_err *err) {
+int cl_angles_read(struct cl_angles *ca, struct ini *ini, int n_vf, int output, vf_err *err) {
   memset(ca, 0, sizeof *ca);
-  ca->active = active;
   ca->n_nodes = 3;
   char where[256];
   VF_TRY(err, ini_get_int(ini, "cl_isotropic_nodes", &ca->n_nodes, NULL, err));
   VF_CHECK(err, ca->n_nodes >= 1 && ca->n_nodes <= CL_ANGLES_MAX_NODES, "%s: %d must be in [1, %d]",
            ini_where(ini, "cl_isotropic_nodes", where, sizeof where), ca->n_nodes, CL_ANGLES_MAX_NODES);
+  VF_TRY(err, ini_get_double(ini, "cl_modulation_g_star", &ca->g_star, NULL, err));
+  ini_where(ini, "cl_modulation_g_star", where, sizeof where);
+  VF_CHECK(err, ca->g_star > -1 && ca->g_star < 10, "%s: %g must be in (-1, 10): P_R (1 + g* mu^2) must stay positive",
+           where, ca->g_star);
+  VF_CHECK(err, ca->g_star == 0 || (output & PT_OUT_CL), "%s: the modulation acts on the C_l only: add tCl, pCl or lCl to 'output'",
+           where);
+  VF_CHECK(err, ca->g_star == 0 || !(output & ~PT_OUT_CL),
+           "%s: the modulation acts on the C_l only (P(k) and transfer files would not carry it): keep only tCl, pCl, lCl in 'output'",
+           where);
+  VF_CHECK(err, ca->g_star == 0 || n_vf == 0, "%s: a test of the couplings without a vector field: set Omega_vf = 0", where);
+  ca->field = n_vf > 0;
+  ca->active = (output & PT_OUT_CL) && (ca->field || ca->g_star != 0);
   return VF_OK;
 }
 
-/* transfer and harmonic stages at angle ia of pt into *hr (lensed into *le when asked). */
+/* transfer and harmonic stages at angle ia of pt into *hr, times the modulation factor (lensed
+ * into *le when asked), and the couplings into I when I != NULL. */
 static int spectra_at_angle(const struct background *ba, const struct thermodynamics *th,
                             const struct perturbations *pt, int ia, const struct primordial *pm,
                             const struct transfer *tr_settings, const struct harmonic *hr_settings,
-                            const struct cl_options *co, struct harmonic *hr, struct lensing *le, vf_err *err) {
+                            const struct cl_options *co, double modulation, struct harmonic *hr, struct lensing *le,
+                            double *I[HC_N][HC_N_DL], vf_err *err) {
   struct transfer tr = *tr_settings;
+  if (I != NULL) tr.l_neighbours_top = pt->l_max_cl;
   VF_TRY(err, transfer_init(&tr, ba, th, pt, ia, err));
   *hr = *hr_settings;
   int status = harmonic_init(hr, ba, th, pt, &tr, pm, pt->l_max_sources_phi, err);
+  if (status == VF_OK && I != NULL) status = harmonic_couplings(hr_settings, ba, th, pt, &tr, pm, pt->l_max_cl, I, err);
   transfer_free(&tr);
+  for (int c = 0; status == VF_OK && c < CL_N; c++)
+    for (int l = 0; hr->has[c] && l <= hr->l_max_pp; l++) hr->cl[c][l] *= modulation;
   if (status == VF_OK && co->lensing && le != NULL) status = cl_lens(co, hr, pt->l_max_cl, le, err);
   if (status != VF_OK) vf_err_push(err, __FILE__, __LINE__, __func__);
   return status;
@@ -51,34 +68,80 @@ static int accumulate(struct harmonic *iso, const struct harmonic *hr, double w,
   return VF_OK;
 }
 
+static void free_couplings(double *I[HC_N][HC_N_DL]) {
+  for (int p = 0; p < HC_N; p++)
+    for (int d = 0; d < HC_N_DL; d++) {
+      free(I[p][d]);
+      I[p][d] = NULL;
+    }
+}
+
+/* One node: its spectra (hr_node: unmodulated) and couplings into the isotropic part and the
+ * anisotropy; without a vector field every node has the modes of angle 0, so the first node's
+ * spectra and couplings serve all. */
+static int add_node(struct cl_angles *ca, int i, const struct background *ba, const struct thermodynamics *th,
+                    const struct perturbations *pn, const struct primordial *pm, const struct transfer *tr_settings,
+                    const struct harmonic *hr_settings, const struct cl_options *co, struct harmonic *hr_node,
+                    double *I[HC_N][HC_N_DL], struct harmonic *iso, vf_err *err) {
+  if (ca->field || i == 0) {
+    harmonic_free(hr_node);
+    free_couplings(I);
+    VF_TRY(err, spectra_at_angle(ba, th, pn, ca->field ? i : 0, pm, tr_settings, hr_settings, co, 1., hr_node, NULL,
+                                 I, err));
+  }
+  const double modulation = 1. + ca->g_star * ca->mu[i] * ca->mu[i];
+  if (i == 0) {
+    int has[HC_N];
+    for (int p = 0; p < HC_N; p++) has[p] = I[p][0] != NULL;
+    VF_TRY(err, cl_anisotropy_init(&ca->an, pn->l_max_cl, has, err));
+  }
+  cl_anisotropy_add_node(&ca->an, I, ca->mu[i], ca->w[i], modulation);
+  return accumulate(iso, hr_node, ca->w[i] * modulation, i == 0, err);
+}
+
 int cl_angles_compute(struct cl_angles *ca, const struct background *ba, const struct thermodynamics *th,
                       const struct perturbations *pt, const struct perturbations *pt_input,
                       const struct primordial *pm, const struct transfer *tr_settings,
                       const struct harmonic *hr_settings, const struct cl_options *co, struct harmonic *iso,
                       struct lensing *iso_le, vf_err *err) {
   ca->n_angles = pt->n_angles;
-  for (int ia = 0; ia < pt->n_angles; ia++)
-    VF_TRY(err, spectra_at_angle(ba, th, pt, ia, pm, tr_settings, hr_settings, co, &ca->hr[ia], &ca->le[ia], err));
-  /* the nodes: mu in (0, 1), the angles acos(mu) */
-  VF_TRY(err, quad_gauss_legendre(ca->n_nodes, 0., 1., ca->mu, ca->w, err));
-  struct perturbations *pn = &ca->pt_nodes;
-  *pn = *pt_input;
-  pn->n_angles = ca->n_nodes;
-  for (int i = 0; i < ca->n_nodes; i++) pn->gamma_k[i] = acos(ca->mu[i]);
-  pn->angles_set_by_caller = 1;
-  pn->output &= PT_OUT_CL; /* the sources only: this run writes no file */
-  pn->n_k_output = 0;
-  pn->l_max_sources = pt->l_max_sources;
-  pn->l_max_sources_phi = pt->l_max_sources_phi;
-  VF_TRY(err, perturbations_init(pn, ba, th, err));
-  ca->has_nodes = 1;
-  for (int i = 0; i < ca->n_nodes; i++) {
-    struct harmonic hr;
-    VF_TRY(err, spectra_at_angle(ba, th, pn, i, pm, tr_settings, hr_settings, co, &hr, NULL, err));
-    int status = accumulate(iso, &hr, ca->w[i], i == 0, err);
-    harmonic_free(&hr);
-    VF_TRY(err, status);
+  for (int ia = 0; ia < pt->n_angles; ia++) {
+    double mu = cos(pt->gamma_k[ia]);
+    VF_TRY(err, spectra_at_angle(ba, th, pt, ia, pm, tr_settings, hr_settings, co, 1. + ca->g_star * mu * mu,
+                                 &ca->hr[ia], &ca->le[ia], NULL, err));
   }
+  /* the nodes: the positive half of the rule of order 2 n on (-1, 1); its weights integrate over (0, 1) */
+  double x[2 * CL_ANGLES_MAX_NODES], w[2 * CL_ANGLES_MAX_NODES];
+  VF_TRY(err, quad_gauss_legendre(2 * ca->n_nodes, -1., 1., x, w, err));
+  for (int i = 0; i < ca->n_nodes; i++) {
+    ca->mu[i] = x[ca->n_nodes + i];
+    ca->w[i] = w[ca->n_nodes + i];
+  }
+  const struct perturbations *pn = pt;
+  if (ca->field) {
+    struct perturbations *modes = &ca->pt_nodes;
+    *modes = *pt_input;
+    modes->n_angles = ca->n_nodes;
+    for (int i = 0; i < ca->n_nodes; i++) modes->gamma_k[i] = acos(ca->mu[i]);
+    modes->angles_set_by_caller = 1;
+    modes->output &= PT_OUT_CL; /* the sources only: this run writes no file */
+    modes->n_k_output = 0;
+    modes->l_max_sources = pt->l_max_sources;
+    modes->l_max_sources_phi = pt->l_max_sources_phi;
+    VF_TRY(err, perturbations_init(modes, ba, th, err));
+    ca->has_nodes = 1;
+    pn = modes;
+  }
+  struct harmonic hr_node;
+  memset(&hr_node, 0, sizeof hr_node);
+  double *I[HC_N][HC_N_DL] = {{NULL}};
+  int status = VF_OK;
+  for (int i = 0; i < ca->n_nodes && status == VF_OK; i++)
+    status = add_node(ca, i, ba, th, pn, pm, tr_settings, hr_settings, co, &hr_node, I, iso, err);
+  harmonic_free(&hr_node);
+  free_couplings(I);
+  VF_TRY(err, status);
+  cl_anisotropy_finish(&ca->an);
   if (co->lensing) VF_TRY(err, cl_lens(co, iso, pt->l_max_cl, iso_le, err));
   return VF_OK;
 }
@@ -90,7 +153,7 @@ int cl_angles_write(const struct cl_angles *ca, const struct cl_options *co, dou
     snprintf(suffix, sizeof suffix, "_g%d", ia);
     VF_TRY(err, cl_write(co, &ca->hr[ia], &ca->le[ia], T_cmb, root, suffix, headers, verbose, err));
   }
-  return VF_OK;
+  return cl_anisotropy_write(&ca->an, root, headers, verbose, err);
 }
 
 void cl_angles_free(struct cl_angles *ca) {
@@ -99,6 +162,7 @@ void cl_angles_free(struct cl_angles *ca) {
     lensing_free(&ca->le[ia]);
   }
   if (ca->has_nodes) perturbations_free(&ca->pt_nodes);
+  cl_anisotropy_free(&ca->an);
   ca->has_nodes = 0;
   ca->n_angles = 0;
 }

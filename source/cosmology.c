@@ -23,10 +23,11 @@ static int read_cmb(struct cosmology *c, struct ini *ini, vf_err *err) {
   VF_TRY(err, harmonic_read(&c->hr, ini, err));
   c->pt.l_max_sources = c->pt.l_max_cl + (c->co.lensing ? c->co.delta_l_max_tp : 0);
   c->pt.l_max_sources_phi = c->pt.l_max_cl + (c->co.lensing ? c->co.pr.delta_l_max : 0);
-  /* with a vector field the sources depend on gamma_k: per-angle spectra and the isotropic part */
+  /* with a vector field (or a modulation) the sources depend on gamma_k: per-angle spectra, the
+   * isotropic part and the couplings */
   int n_vf;
   vfdm_gamma_k(&c->ba, &n_vf);
-  VF_TRY(err, cl_angles_read(&c->cla, ini, n_vf > 0 && (c->pt.output & PT_OUT_CL), err));
+  VF_TRY(err, cl_angles_read(&c->cla, ini, n_vf, c->pt.output, err));
   char where[256];
   VF_CHECK(err, !c->op.format_camb || (c->pt.output & (PT_OUT_MTK | PT_OUT_CL)),
            "%s: format = camb changes the layout of the mTk and C_l files only: add mTk, tCl, pCl or lCl to 'output'",

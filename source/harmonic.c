@@ -26,12 +26,30 @@ static const int pair_of[CL_N][2] = {
     [CL_PP] = {TR_PHI, TR_PHI}, [CL_TP] = {TR_T, TR_PHI}, [CL_EP] = {TR_E, TR_PHI},
 };
 
-/* 4 pi int dq/q P_R Delta^X Delta^Y by the trapezoid rule on the q grid, w_q the weights with
- * P_R(q)/q (the integrand vanishes at the lower end as q^(2l)). */
-static double q_integral(const struct transfer *tr, const double *w_q, int x, int y, int il) {
+const char *const harmonic_coupling_name[HC_N] = {"tt", "ee", "pp", "te", "et", "tp", "pt", "ep", "pe"};
+static const int coupling_types[HC_N][2] = {
+    [HC_TT] = {TR_T, TR_T},     [HC_EE] = {TR_E, TR_E},   [HC_PP] = {TR_PHI, TR_PHI},
+    [HC_TE] = {TR_T, TR_E},     [HC_ET] = {TR_E, TR_T},   [HC_TP] = {TR_T, TR_PHI},
+    [HC_PT] = {TR_PHI, TR_T},   [HC_EP] = {TR_E, TR_PHI}, [HC_PE] = {TR_PHI, TR_E},
+};
+
+/* The trapezoid weights of the q grid with P_R(q)/q (the integrands vanish at the lower end as q^(2l)). */
+static void q_weights(const struct transfer *tr, const struct primordial *pm, double *w_q) {
+  for (int iq = 0; iq < tr->n_q; iq++) {
+    double lo = iq > 0 ? tr->q[iq] - tr->q[iq - 1] : 0, hi = iq < tr->n_q - 1 ? tr->q[iq + 1] - tr->q[iq] : 0;
+    w_q[iq] = 0.5 * (lo + hi) * primordial_spectrum(pm, tr->q[iq]) / tr->q[iq];
+  }
+}
+
+/* 4 pi int dq/q P_R Delta_l^X Delta_l'^Y, l and l' the sampled multipoles il and il2. */
+static double q_integral2(const struct transfer *tr, const double *w_q, int x, int il, int y, int il2) {
   double sum = 0;
-  for (int iq = 0; iq < tr->n_q; iq++) sum += w_q[iq] * transfer_delta(tr, x, il, iq) * transfer_delta(tr, y, il, iq);
+  for (int iq = 0; iq < tr->n_q; iq++) sum += w_q[iq] * transfer_delta(tr, x, il, iq) * transfer_delta(tr, y, il2, iq);
   return 4. * VF_PI * sum;
+}
+
+static double q_integral(const struct transfer *tr, const double *w_q, int x, int y, int il) {
+  return q_integral2(tr, w_q, x, il, y, il);
 }
 
 /* Limber's approximation for phi phi and T phi at the sampled l >= l_switch_limber. */
@@ -109,12 +127,12 @@ static int limber_init(struct limber *lb, const struct harmonic *hr, const struc
   return status;
 }
 
-/* C_l^phiphi and C_l^Tphi by Limber at multipole l; modes beyond the computed k range add nothing. */
-static int limber_cl(const struct limber *lb, const struct primordial *pm, int l, double *pp, double *tp,
+/* C_l^phiphi and C_l^Tphi by Limber at nu = l + 1/2; modes beyond the computed k range add nothing. */
+static int limber_cl(const struct limber *lb, const struct primordial *pm, double nu, double *pp, double *tp,
                      vf_err *err) {
   double sum_pp = 0, sum_tp = 0;
   for (int i = 0; i < lb->n_chi; i++) {
-    double k = (l + 0.5) / lb->chi[i], ln_k = log(k);
+    double k = nu / lb->chi[i], ln_k = log(k);
     if (ln_k <= lb->ln_k[0] || ln_k >= lb->ln_k[lb->n_k - 1]) continue;
     double lens, isw;
     VF_TRY(err, spline_eval1(lb->ln_k, lb->lens + (size_t)i * lb->n_k, lb->lens_d2 + (size_t)i * lb->n_k, lb->n_k,
@@ -159,10 +177,7 @@ static int harmonic_compute(struct harmonic *hr, const struct background *ba, co
   VF_ALLOC(err, scratch[2], n_ext);
   VF_ALLOC(err, scratch[3], n_ext);
   double *w_q = scratch[0], *sampled = scratch[1], *d2 = scratch[2], *l_real = scratch[3];
-  for (int iq = 0; iq < tr->n_q; iq++) {
-    double lo = iq > 0 ? tr->q[iq] - tr->q[iq - 1] : 0, hi = iq < tr->n_q - 1 ? tr->q[iq + 1] - tr->q[iq] : 0;
-    w_q[iq] = 0.5 * (lo + hi) * primordial_spectrum(pm, tr->q[iq]) / tr->q[iq];
-  }
+  q_weights(tr, pm, w_q);
   if (tr->has[TR_PHI] && tr->n_l_phi < n_ext) VF_TRY(err, limber_init(lb, hr, ba, th, pt, tr, err));
   for (int il = 0; il < n_ext; il++) {
     int l = il < n_l ? tr->l[il] : (il + 1 - n_l) * step + hr->l_max;
@@ -175,7 +190,7 @@ static int harmonic_compute(struct harmonic *hr, const struct background *ba, co
       int uses_phi = pair_of[c][0] == TR_PHI || pair_of[c][1] == TR_PHI;
       if (uses_phi && il >= tr->n_l_phi) {
         double pp, tp;
-        VF_TRY(err, limber_cl(lb, pm, l, &pp, &tp, err));
+        VF_TRY(err, limber_cl(lb, pm, l + 0.5, &pp, &tp, err));
         *v = c == CL_PP ? pp : (c == CL_TP ? tp : 0);
       } else {
         *v = q_integral(tr, w_q, pair_of[c][0], pair_of[c][1], il);
@@ -213,4 +228,81 @@ void harmonic_free(struct harmonic *hr) {
     free(hr->cl[c]);
     hr->cl[c] = NULL;
   }
+}
+
+/* The couplings of one pair at dl into I (l_top + 1 values), sampled where tr samples both l and l + dl. */
+static int couplings_of_pair(const struct transfer *tr, const struct primordial *pm, const struct limber *lb,
+                             const double *w_q, int pair, int dl, int l_top, double *I, double **scratch,
+                             vf_err *err) {
+  const int x = coupling_types[pair][0], y = coupling_types[pair][1];
+  const int uses_phi = x == TR_PHI || y == TR_PHI;
+  double *l_s = scratch[0], *v = scratch[1], *d2 = scratch[2];
+  int n = 0;
+  for (int il = 0, il2 = 0; il < tr->n_l && tr->l[il] + dl <= l_top; il++) {
+    const int l = tr->l[il];
+    while (il2 < tr->n_l && tr->l[il2] < l + dl) il2++;
+    if (il2 == tr->n_l || tr->l[il2] != l + dl) continue;
+    double value;
+    if (uses_phi && il2 >= tr->n_l_phi) {
+      double pp, tp;
+      VF_TRY(err, limber_cl(lb, pm, sqrt((l + 0.5) * (l + dl + 0.5)), &pp, &tp, err));
+      value = pair == HC_PP ? pp : (pair == HC_TP || pair == HC_PT) ? tp : 0;
+    } else {
+      value = q_integral2(tr, w_q, x, il, y, il2);
+    }
+    double l_m = l + 0.5 * dl;
+    l_s[n] = l;
+    v[n++] = l_m * (l_m + 1.) * value;
+  }
+  VF_CHECK(err, n >= 2 && l_s[n - 1] == l_top - dl,
+           "harmonic_couplings: the transfer stage did not sample l + %d up to l = %d", dl, l_top);
+  VF_TRY(err, spline_init1(l_s, v, n, n >= 4 ? SPLINE_NOT_A_KNOT : SPLINE_NATURAL, d2, err));
+  int hint = 0;
+  for (int l = 2; l <= l_top - dl; l++) {
+    double value, l_m = l + 0.5 * dl;
+    VF_TRY(err, spline_eval1(l_s, v, d2, n, (double)l, &value, &hint, err));
+    I[l] = value / (l_m * (l_m + 1.));
+  }
+  return VF_OK;
+}
+
+static int couplings_compute(const struct harmonic *hr_settings, const struct background *ba,
+                             const struct thermodynamics *th, const struct perturbations *pt,
+                             const struct transfer *tr, const struct primordial *pm, int l_top,
+                             double *I[HC_N][HC_N_DL], struct limber *lb, double **scratch, vf_err *err) {
+  VF_CHECK(err, l_top >= 6 && l_top <= tr->l_max, "harmonic_couplings: l_top = %d outside [6, %d]", l_top, tr->l_max);
+  VF_ALLOC(err, scratch[0], tr->n_q);
+  for (int i = 1; i < 4; i++) VF_ALLOC(err, scratch[i], tr->n_l);
+  q_weights(tr, pm, scratch[0]);
+  if (tr->has[TR_PHI] && tr->n_l_phi < tr->n_l) VF_TRY(err, limber_init(lb, hr_settings, ba, th, pt, tr, err));
+  for (int p = 0; p < HC_N; p++) {
+    if (!tr->has[coupling_types[p][0]] || !tr->has[coupling_types[p][1]]) continue;
+    for (int d = 0; d < HC_N_DL; d++) {
+      VF_ALLOC(err, I[p][d], l_top + 1);
+      VF_TRY(err, couplings_of_pair(tr, pm, lb, scratch[0], p, 2 * d, l_top, I[p][d], scratch + 1, err));
+    }
+  }
+  return VF_OK;
+}
+
+int harmonic_couplings(const struct harmonic *hr_settings, const struct background *ba,
+                       const struct thermodynamics *th, const struct perturbations *pt, const struct transfer *tr,
+                       const struct primordial *pm, int l_top, double *I[HC_N][HC_N_DL], vf_err *err) {
+  for (int p = 0; p < HC_N; p++)
+    for (int d = 0; d < HC_N_DL; d++) I[p][d] = NULL;
+  struct limber lb;
+  memset(&lb, 0, sizeof lb);
+  double *scratch[4] = {NULL, NULL, NULL, NULL};
+  int status = couplings_compute(hr_settings, ba, th, pt, tr, pm, l_top, I, &lb, scratch, err);
+  limber_free(&lb);
+  for (int i = 0; i < 4; i++) free(scratch[i]);
+  if (status != VF_OK) {
+    for (int p = 0; p < HC_N; p++)
+      for (int d = 0; d < HC_N_DL; d++) {
+        free(I[p][d]);
+        I[p][d] = NULL;
+      }
+    vf_err_push(err, __FILE__, __LINE__, __func__);
+  }
+  return status;
 }

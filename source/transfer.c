@@ -78,26 +78,36 @@ int transfer_read(struct transfer *tr, struct ini *ini, vf_err *err) {
   return VF_OK;
 }
 
-/* 2, 3, ... with ratio l_logstep until the step reaches l_linstep, then linear; l_max last. */
+/* 2, 3, ... with ratio l_logstep until the step reaches l_linstep, then linear; l_max last. With
+ * l_neighbours_top > 0, also l + 2 and l + 4 for each of those l <= l_neighbours_top, and the top
+ * itself with its two lower neighbours, so that the couplings of l to l + 2 and l + 4 are sampled
+ * wherever C_l is (harmonic_couplings). */
 static int build_l_list(struct transfer *tr, vf_err *err) {
   const struct transfer_precision *pr = &tr->pr;
-  for (int pass = 0; pass < 2; pass++) {
-    int n = 0, l = 2;
-    while (l < tr->l_max) {
-      if (pass == 1) tr->l[n] = l;
-      n++;
-      int step = (int)(l * (pr->l_logstep - 1.));
-      if (step < 1) step = 1;
-      if (step > pr->l_linstep) step = pr->l_linstep;
-      l += step;
+  const int top = tr->l_neighbours_top < tr->l_max ? tr->l_neighbours_top : tr->l_max;
+  char *want;
+  VF_ALLOC(err, want, tr->l_max + 1);
+  for (int l = 2; l < tr->l_max;) {
+    want[l] = 1;
+    if (l <= top) {
+      if (l + 2 <= tr->l_max) want[l + 2] = 1;
+      if (l + 4 <= tr->l_max) want[l + 4] = 1;
     }
-    if (pass == 1) tr->l[n] = tr->l_max;
-    n++;
-    if (pass == 0) {
-      tr->n_l = n;
-      VF_ALLOC(err, tr->l, n);
-    }
+    int step = (int)(l * (pr->l_logstep - 1.));
+    if (step < 1) step = 1;
+    if (step > pr->l_linstep) step = pr->l_linstep;
+    l += step;
   }
+  want[tr->l_max] = 1;
+  for (int d = 0; top > 0 && d <= 4; d += 2)
+    if (top - d >= 2) want[top - d] = 1;
+  tr->n_l = 0;
+  for (int l = 2; l <= tr->l_max; l++) tr->n_l += want[l];
+  tr->l = vf_calloc((size_t)tr->n_l, sizeof *tr->l, err);
+  for (int l = 2, n = 0; tr->l != NULL && l <= tr->l_max; l++)
+    if (want[l]) tr->l[n++] = l;
+  free(want);
+  VF_CHECK(err, tr->l != NULL, "transfer: no room for %d multipoles", tr->n_l);
   tr->n_l_phi = 0;
   while (tr->n_l_phi < tr->n_l && tr->l[tr->n_l_phi] < tr->pr.l_switch_limber) tr->n_l_phi++;
   return VF_OK;
