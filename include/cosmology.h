@@ -7,6 +7,7 @@
 #include "anisotropy.h"
 #include "background.h"
 #include "cl_angles.h"
+#include "shear_quadrupole.h"
 #include "cl_output.h"
 #include "harmonic.h"
 #include "input.h"
@@ -52,6 +53,7 @@ struct cosmology {
   struct harmonic hr;
   struct lensing le;
   struct cl_angles cla; /* with a vector field: per-angle spectra; hr and le hold the isotropic part */
+  struct shear_quadrupole sq; /* the CMB quadrupole of the background shear (a vector field's) */
   enum cosmology_stage stage;
 };
 

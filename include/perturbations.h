@@ -48,7 +48,10 @@ struct pt_precision {
   /* line-of-sight sources (output tCl, pCl, lCl): the modes and times they are sampled at */
   double cmb_k_per_decade;                  /* modes per decade at small k ... */
   double cmb_k_step_rs;                     /* ... until the linear step dk = this 2 pi / r_s(z_star) */
-  double cmb_k_max_tau0_over_l_max;         /* temperature and polarisation: k up to this l_max / tau_0 */
+  double cmb_k_max_tau0_over_l_max;         /* temperature and polarisation: k up to this l / tau_0, */
+  double cmb_k_l_margin;                    /* l the sources' l_max, at least l_max_scalars + this: C_l at l
+                                               takes q well beyond l / tau_0 (with k tau_0 = 1.5 l_max
+                                               alone, unlensed TT at l_max is 5 % low) */
   double cmb_k_max_lensing_over_l_max;      /* lensing potential: k (1/Mpc) up to this l_max / 1000 Mpc */
   double cmb_k_per_decade_lensing;          /* log step between the two maxima */
   double cmb_kappa_start;                   /* sources from where the optical depth is this */
@@ -152,6 +155,9 @@ int perturbations_read(struct perturbations *pt, struct ini *ini, double h, vf_e
 int perturbations_init(struct perturbations *pt, const struct background *ba,
                        const struct thermodynamics *th, vf_err *err);
 void perturbations_free(struct perturbations *pt);
+/* The reach in k (1/Mpc) of the temperature and polarisation modes: cmb_k_max_tau0_over_l_max
+ * max(l_max_sources, l_max_scalars + cmb_k_l_margin) / tau_0 (tau_0 known after init). */
+double perturbations_k_max_tp(const struct perturbations *pt);
 
 /* Transfer quantity j of (angle ia, mode ik) at sample iz. */
 static inline double perturbations_transfer(const struct perturbations *pt, int ia, int ik, int iz,

@@ -68,6 +68,12 @@ struct species_type {
   /* The scale factor where the field starts oscillating (m a = conformal H), known after
    * bg_summary: the perturbations' time table starts early enough for its initial conditions. */
   double (*a_osc)(const void *data);
+  /* The background metric shear along the species' preferred direction, sigma_A (1/Mpc, conformal
+   * time), in sigma_ij = gamma_ij'/2 = (3/2) sigma_A (A_i A_j - gamma_ij/3): what the CMB's shear
+   * quadrupole integrates (shear_quadrupole.h). y are the species' variables at pt. NULL: the
+   * species makes no shear. */
+  double (*metric_shear)(const void *data, const struct background *ba, const struct bg_point *pt,
+                         const double *y);
   /* Derived parameters of the species for `write parameters` and classy (derived_add of
    * cosmology.h), after the background. May be NULL. */
   void (*derived)(const void *data, const struct background *ba, struct derived_list *d);

@@ -43,6 +43,8 @@ struct transfer {
   int l_max;               /* largest multipole computed */
   int n_l;
   int *l;                  /* sampled multipoles, increasing, 2 .. l_max */
+  char *l_neighbour_only;  /* 1: sampled for the couplings only (l_neighbours_top); the C_l are splined
+                              through the others (clustered knots would bend the spline between them) */
   int n_l_phi;             /* Delta^phi is computed for il < n_l_phi (l < l_switch_limber) */
   int n_q;
   double *q;               /* 1/Mpc, increasing */

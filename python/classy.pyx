@@ -444,7 +444,8 @@ cdef class Class:
             le[0] = &self.c.le
             return 0
         if not self.c.cla.active:
-            raise CosmoSevereError("gamma_k = %r: per-angle C_l exist only in runs with a vector field" % (gamma_k,))
+            raise CosmoSevereError("gamma_k = %r: per-angle C_l exist only in runs with a vector field "
+                                   "(or cl_modulation_g_star)" % (gamma_k,))
         ia = self._angle(gamma_k)
         hr[0] = &self.c.cla.hr[ia]
         le[0] = &self.c.cla.le[ia]
@@ -490,6 +491,36 @@ cdef class Class:
             out["bb"] = np.array([le.bb[l] for l in range(top + 1)])
         if "te" in out:
             out["te"] = np.array([le.te[l] for l in range(top + 1)])
+        return out
+
+    def cl_anisotropy(self, lmax=-1, nofail=False):
+        """The statistically anisotropic part of the unlensed CMB in the frame of the field's direction:
+        bipolar spherical harmonic coefficients A^L0_{l,l+dl} (Hajian & Souradeep's convention,
+        <a_lm a*_l'm'> = sum_L A^L0_ll' (-1)^m' C^L0_{l m l' -m'}; A^00_ll = (-1)^l sqrt(2l+1) C_l;
+        dimensionless like raw_cl). A dict: 'ell' (numpy arange(lmax + 1)), and for each pair computed
+        among tt, ee, pp, te, et, tp, pt, ep, pe (X at l, Y at l + dl; p the lensing potential) a dict
+        keyed by (L, dl), L = 0, 2, 4, dl = 0, 2, 4 <= L, of numpy arrays indexed by l (0 where l < 2 or
+        l + dl > lmax). Runs with a vector field (or cl_modulation_g_star) and C_l; README and
+        include/cl_anisotropy.h give the formulas."""
+        self._check()
+        if not self.c.cla.active:
+            raise CosmoSevereError("cl_anisotropy: computed only in C_l runs with a vector field (or cl_modulation_g_star)")
+        cdef const C.cl_anisotropy *an = &self.c.cla.an
+        cdef int top = self._cl_lmax(lmax, an.l_max, nofail, "cl_anisotropy")
+        cdef int p, iL, d, l
+        names = ("tt", "ee", "pp", "te", "et", "tp", "pt", "ep", "pe")
+        out = {"ell": np.arange(top + 1)}
+        for p in range(9):
+            if not an.has[p]:
+                continue
+            pair = {}
+            for iL in range(3):
+                for d in range(iL + 1):
+                    a = np.zeros(top + 1)
+                    for l in range(2, top - 2 * d + 1):
+                        a[l] = an.A[p][d][iL][l]
+                    pair[(2 * iL, 2 * d)] = a
+            out[names[p]] = pair
         return out
 
     def get_sources(self):

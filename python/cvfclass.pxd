@@ -147,9 +147,16 @@ cdef extern from "cl_output.h":
     struct cl_options:
         int lensing
 
+cdef extern from "cl_anisotropy.h":
+    struct cl_anisotropy:
+        int l_max
+        int has[9]
+        double *A[9][3][3]
+
 cdef extern from "cl_angles.h":
     struct cl_angles:
         int active
+        cl_anisotropy an
         harmonic hr[64]
         lensing le[64]
 

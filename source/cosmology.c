@@ -111,6 +111,7 @@ int cosmology_compute(struct cosmology *c, vf_err *err) {
   c->stage = STAGE_BACKGROUND;
   VF_TRY(err, thermodynamics_init(&c->ba, &c->th, err));
   c->stage = STAGE_THERMODYNAMICS;
+  VF_TRY(err, shear_quadrupole_init(&c->sq, &c->ba, &c->th, err));
   VF_TRY(err, perturbations_init(&c->pt, &c->ba, &c->th, err));
   c->stage = STAGE_PERTURBATIONS;
   VF_TRY(err, primordial_init(&c->pm, err));
@@ -222,6 +223,12 @@ int cosmology_derived(const struct cosmology *c, struct derived_list *d) {
     derived_add(d, "rs_d", th->rs_drag, "Mpc");
     derived_add(d, "tau_reio", th->tau_reio, "");
     derived_add(d, "z_reio", th->z_reio, "");
+    if (c->sq.has) { /* shear_quadrupole.h */
+      derived_add(d, "shear_sigma_over_H0", c->sq.sigma_over_H_0, "");
+      derived_add(d, "shear_int_sigma_dtau", c->sq.int_sigma_dtau, "");
+      derived_add(d, "shear_a20", c->sq.a20, "");
+      derived_add(d, "shear_a20_muK", c->sq.a20 * ba->T_cmb * 1e6, "muK");
+    }
   }
   /* sigma8 today, for each angle, when the modes reach z = 0 */
   for (int ia = 0; c->stage >= STAGE_SPECTRA && c->pt.has_modes && ia < c->sp.n_angles; ia++) {

@@ -179,12 +179,15 @@ static int harmonic_compute(struct harmonic *hr, const struct background *ba, co
   double *w_q = scratch[0], *sampled = scratch[1], *d2 = scratch[2], *l_real = scratch[3];
   q_weights(tr, pm, w_q);
   if (tr->has[TR_PHI] && tr->n_l_phi < n_ext) VF_TRY(err, limber_init(lb, hr, ba, th, pt, tr, err));
+  int j = 0, n_kept = 0; /* j: the samples kept (not the couplings' neighbours); n_kept of them below n_l */
   for (int il = 0; il < n_ext; il++) {
+    if (il < n_l && tr->l_neighbour_only[il]) continue;
     int l = il < n_l ? tr->l[il] : (il + 1 - n_l) * step + hr->l_max;
     if (l > hr->l_max_pp) l = hr->l_max_pp;
-    l_real[il] = l;
+    if (il < n_l) n_kept++;
+    l_real[j] = l;
     for (int c = 0; c < CL_N; c++) {
-      double *v = sampled + (size_t)c * n_ext + il;
+      double *v = sampled + (size_t)c * n_ext + j;
       *v = 0;
       if (!hr->has[c] || c == CL_BB || (il >= n_l && c != CL_PP)) continue;
       int uses_phi = pair_of[c][0] == TR_PHI || pair_of[c][1] == TR_PHI;
@@ -197,10 +200,11 @@ static int harmonic_compute(struct harmonic *hr, const struct background *ba, co
       }
       *v *= l * (l + 1.);
     }
+    j++;
   }
   for (int c = 0; c < CL_N; c++) {
     if (!hr->has[c]) continue;
-    int n = c == CL_PP ? n_ext : n_l;
+    int n = c == CL_PP ? j : n_kept;
     VF_TRY(err, spline_to_every_l(l_real, sampled + (size_t)c * n_ext, n, c == CL_PP ? hr->l_max_pp : hr->l_max, d2,
                                   hr->cl[c], err));
   }
@@ -230,7 +234,8 @@ void harmonic_free(struct harmonic *hr) {
   }
 }
 
-/* The couplings of one pair at dl into I (l_top + 1 values), sampled where tr samples both l and l + dl. */
+/* The couplings of one pair at dl into I (l_top + 1 values), sampled at the C_l's multipoles l (and
+ * at l_top - dl) from Delta_l and the neighbour Delta_l+dl. */
 static int couplings_of_pair(const struct transfer *tr, const struct primordial *pm, const struct limber *lb,
                              const double *w_q, int pair, int dl, int l_top, double *I, double **scratch,
                              vf_err *err) {
@@ -240,6 +245,7 @@ static int couplings_of_pair(const struct transfer *tr, const struct primordial 
   int n = 0;
   for (int il = 0, il2 = 0; il < tr->n_l && tr->l[il] + dl <= l_top; il++) {
     const int l = tr->l[il];
+    if (tr->l_neighbour_only[il] && l + dl != l_top) continue; /* sampled as the C_l are */
     while (il2 < tr->n_l && tr->l[il2] < l + dl) il2++;
     if (il2 == tr->n_l || tr->l[il2] != l + dl) continue;
     double value;

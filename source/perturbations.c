@@ -39,6 +39,7 @@ static void precision_defaults(struct pt_precision *pr) {
   pr->cmb_k_per_decade = 40;
   pr->cmb_k_step_rs = 0.05;
   pr->cmb_k_max_tau0_over_l_max = 1.5;
+  pr->cmb_k_l_margin = 1000;
   pr->cmb_k_max_lensing_over_l_max = 0.8;
   pr->cmb_k_per_decade_lensing = 15;
   pr->cmb_kappa_start = 15;
@@ -89,6 +90,7 @@ static int read_precision(struct pt_precision *pr, struct ini *ini, vf_err *err)
       {"cmb_k_per_decade", &pr->cmb_k_per_decade},
       {"cmb_k_step_rs", &pr->cmb_k_step_rs},
       {"cmb_k_max_tau0_over_l_max", &pr->cmb_k_max_tau0_over_l_max},
+      {"cmb_k_l_margin", &pr->cmb_k_l_margin},
       {"cmb_k_max_lensing_over_l_max", &pr->cmb_k_max_lensing_over_l_max},
       {"cmb_k_per_decade_lensing", &pr->cmb_k_per_decade_lensing},
       {"cmb_kappa_start", &pr->cmb_kappa_start},
@@ -406,7 +408,7 @@ static int build_k_list(struct perturbations *pt, const struct background *ba, c
   int l_src = pt->l_max_sources > 0 ? pt->l_max_sources : pt->l_max_cl;
   int l_src_phi = pt->l_max_sources_phi > 0 ? pt->l_max_sources_phi : l_src;
   double dk_lin = pr->cmb_k_step_rs * 2. * VF_PI / th->rs_star;
-  double k_max_t = pr->cmb_k_max_tau0_over_l_max * l_src / pt->tau_0;
+  double k_max_t = perturbations_k_max_tp(pt);
   double k_max_l = (pt->output & PT_OUT_LCL) ? fmax(k_max_t, pr->cmb_k_max_lensing_over_l_max * l_src_phi / 1000.) : k_max_t;
   /* count first, then fill */
   int n = 0, n_cmb = 0;
@@ -534,8 +536,7 @@ static int build_source_times(struct perturbations *pt, const struct background 
    * temperature modes (the trapezoid rule on the smooth, compact visibility converges fast beyond
    * that); after recombination the step also stays below cmb_tau_step_visibility |g/g'|, for the edge
    * of reionisation */
-  int l_src = pt->l_max_sources > 0 ? pt->l_max_sources : pt->l_max_cl;
-  double h_rec = fmin(pr->cmb_tau_step_rec, 2. * VF_PI / (4. * pr->cmb_k_max_tau0_over_l_max * l_src / pt->tau_0));
+  double h_rec = fmin(pr->cmb_tau_step_rec, 2. * VF_PI / (4. * perturbations_k_max_tp(pt)));
   int n = 0, cap = 1024;
   VF_ALLOC(err, pt->tau_src, cap);
   double tau = tau_start, h = h_rec;
@@ -774,4 +775,10 @@ void perturbations_free(struct perturbations *pt) {
   pt->time_x = pt->time_col = pt->time_d2col = pt->k = pt->z = pt->tau_z = pt->transfer = NULL;
   pt->history = NULL;
   pt->n_history = pt->n_k = pt->n_z = 0;
+}
+
+double perturbations_k_max_tp(const struct perturbations *pt) {
+  int l_src = pt->l_max_sources > 0 ? pt->l_max_sources : pt->l_max_cl;
+  double l_reach = fmax(l_src, pt->l_max_cl + pt->pr.cmb_k_l_margin);
+  return pt->pr.cmb_k_max_tau0_over_l_max * l_reach / pt->tau_0;
 }

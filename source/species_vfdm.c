@@ -395,6 +395,12 @@ static double vfdm_column_at(const void *data, const struct background *ba, cons
   }
 }
 
+static double vfdm_metric_shear(const void *data, const struct background *ba, const struct bg_point *pt,
+                                const double *y) {
+  (void)ba;
+  return vfdm_sigma_A(data, pt->a, y);
+}
+
 /* The same from (loga, y) alone, for writers that do not pass the state: NAN if the background
  * cannot be evaluated there. */
 static double vfdm_column(const void *data, const struct background *ba, double loga, const double *y,
@@ -922,6 +928,7 @@ static double vfdm_a_osc(const void *data) { return ((const struct vfdm *)data)-
 
 const struct species_type species_vfdm = {
     .name = "vf",
+    .metric_shear = vfdm_metric_shear,
     .data_size = sizeof(struct vfdm),
     .read = vfdm_read,
     .kind = SPECIES_MATTER,

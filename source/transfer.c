@@ -87,27 +87,32 @@ static int build_l_list(struct transfer *tr, vf_err *err) {
   const int top = tr->l_neighbours_top < tr->l_max ? tr->l_neighbours_top : tr->l_max;
   char *want;
   VF_ALLOC(err, want, tr->l_max + 1);
-  for (int l = 2; l < tr->l_max;) {
+  int last = 2; /* the last multipole of the steps below l_max */
+  for (int l = 2; l < tr->l_max;) { /* 1: the C_l's multipoles, 2: a neighbour only */
+    last = l;
     want[l] = 1;
-    if (l <= top) {
-      if (l + 2 <= tr->l_max) want[l + 2] = 1;
-      if (l + 4 <= tr->l_max) want[l + 4] = 1;
-    }
+    for (int d = 2; l <= top && d <= 4; d += 2)
+      if (l + d <= tr->l_max && !want[l + d]) want[l + d] = 2;
     int step = (int)(l * (pr->l_logstep - 1.));
     if (step < 1) step = 1;
     if (step > pr->l_linstep) step = pr->l_linstep;
     l += step;
   }
   want[tr->l_max] = 1;
+  want[(last + tr->l_max) / 2] = 1; /* the spline's end condition is poor over a full last step */
   for (int d = 0; top > 0 && d <= 4; d += 2)
-    if (top - d >= 2) want[top - d] = 1;
+    if (top - d >= 2 && !want[top - d]) want[top - d] = 2;
   tr->n_l = 0;
-  for (int l = 2; l <= tr->l_max; l++) tr->n_l += want[l];
+  for (int l = 2; l <= tr->l_max; l++) tr->n_l += want[l] != 0;
   tr->l = vf_calloc((size_t)tr->n_l, sizeof *tr->l, err);
-  for (int l = 2, n = 0; tr->l != NULL && l <= tr->l_max; l++)
-    if (want[l]) tr->l[n++] = l;
+  tr->l_neighbour_only = tr->l == NULL ? NULL : vf_calloc((size_t)tr->n_l, sizeof *tr->l_neighbour_only, err);
+  for (int l = 2, n = 0; tr->l_neighbour_only != NULL && l <= tr->l_max; l++)
+    if (want[l]) {
+      tr->l_neighbour_only[n] = want[l] == 2;
+      tr->l[n++] = l;
+    }
   free(want);
-  VF_CHECK(err, tr->l != NULL, "transfer: no room for %d multipoles", tr->n_l);
+  VF_CHECK(err, tr->l_neighbour_only != NULL, "transfer: no room for %d multipoles", tr->n_l);
   tr->n_l_phi = 0;
   while (tr->n_l_phi < tr->n_l && tr->l[tr->n_l_phi] < tr->pr.l_switch_limber) tr->n_l_phi++;
   return VF_OK;
@@ -371,7 +376,7 @@ static int transfer_compute(struct transfer *tr, const struct background *ba, co
   VF_TRY(err, build_l_list(tr, err));
   /* q: uniform from dq to the temperature modes' reach (the last mode for lensing alone) */
   double dq = tr->pr.q_linstep * 2. * VF_PI / tr->tau_0;
-  double q_max = tr->has[TR_T] || tr->has[TR_E] ? pt->pr.cmb_k_max_tau0_over_l_max * tr->l_max / tr->tau_0 : 0;
+  double q_max = tr->has[TR_T] || tr->has[TR_E] ? perturbations_k_max_tp(pt) : 0;
   tr->q_max_tp = q_max;
   if (tr->has[TR_PHI] && tr->n_l_phi > 0)
     q_max = fmax(q_max, tr->pr.phi_q_max_over_l * (tr->l[tr->n_l_phi - 1] + 25.));
@@ -427,9 +432,11 @@ int transfer_init(struct transfer *tr, const struct background *ba, const struct
 
 void transfer_free(struct transfer *tr) {
   free(tr->l);
+  free(tr->l_neighbour_only);
   free(tr->q);
   free(tr->delta);
   tr->l = NULL;
+  tr->l_neighbour_only = NULL;
   tr->q = NULL;
   tr->delta = NULL;
   tr->n_l = tr->n_q = 0;

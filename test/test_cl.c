@@ -307,8 +307,8 @@ static void test_convergence(const struct cosmology *lcdm) {
 
 /* The CMB of a vector field (1e-24 eV): the spectra at gamma_k = 0 and pi/2 (every mode at that
  * angle) against class.VFDM at theta_Ak = 0 and pi/2 (cl_permille.pre; the same ranges and reasons
- * as for class.SFDM); the isotropic part int_0^1 dmu C_l(mu) between them, and converged in its
- * Gauss-Legendre nodes (2 against the default 3). */
+ * as for class.SFDM); the isotropic part int_0^1 dmu C_l(mu) between them, and it and the
+ * couplings converged in the nodes (4 against the default 3) to 0.01 %. */
 static void test_vfdm(void) {
   static const char *const g_name[2] = {"g0", "g2"};
   struct cosmology c, c2;
@@ -335,17 +335,117 @@ static void test_vfdm(void) {
   printf("  isotropic phiphi at l = 2500: %.5e, between gamma_k = 0 (%.5e) and pi/2 (%.5e)\n", c.hr.cl[CL_PP][2500],
          c.cla.hr[0].cl[CL_PP][2500], c.cla.hr[1].cl[CL_PP][2500]);
   CHECK(between, "the isotropic phiphi is not between the spectra at gamma_k = 0 and pi/2");
-  if (run("Omega_cdm = 0.000001\nOmega_vf = 0.264470\nm_vf = 1e-24\ncl_isotropic_nodes = 2\n" CL_RUN, &c2)) {
-    double worst = 0;
+  if (run("Omega_cdm = 0.000001\nOmega_vf = 0.264470\nm_vf = 1e-24\ncl_isotropic_nodes = 4\n" CL_RUN, &c2)) {
+    double worst = 0, worst_c = 0, worst_norm = 0;
+    int l_at = 0;
     for (int l = 2; l <= L_TOP; l++)
       for (int s = 0; s < 3; s++) {
         int col = s == 0 ? CL_TT : s == 1 ? CL_EE : CL_PP;
         worst = fmax(worst, fabs(c2.hr.cl[col][l] / c.hr.cl[col][l] - 1));
       }
-    printf("  isotropic part, 2 nodes against 3: max %.2e (TT, EE, phiphi)\n", worst);
+    /* the coefficients of L = 2, 4 against sqrt(C_l C_l') (the scale of the covariance they enter),
+     * and phi phi's L = 2 (the largest, ~1 % of C_l) against themselves. TT's and EE's L = 2 (~5e-4,
+     * 3e-3 of C_l) move by ~5e-4 of themselves between any two node counts (3, 4, 6): each node's
+     * modes carry their solver's ~3e-7 of C_l, which no node count removes. */
+    const struct cl_anisotropy *a3 = &c.cla.an, *a4 = &c2.cla.an;
+    static const int auto_of[HC_N] = {[HC_TT] = CL_TT, [HC_EE] = CL_EE, [HC_PP] = CL_PP};
+    const int pairs[3] = {HC_TT, HC_EE, HC_PP};
+    for (int ip = 0; ip < 3; ip++)
+      for (int d = 0; d < HC_N_DL; d++)
+        for (int iL = d > 1 ? d : 1; iL < CLA_N_L; iL++) {
+          const double *x3 = a3->c[pairs[ip]][d][iL], *x4 = a4->c[pairs[ip]][d][iL];
+          double top = 0;
+          for (int l = 2; l + 2 * d <= L_TOP; l++) top = fmax(top, fabs(x3[l]));
+          for (int l = 2; l + 2 * d <= L_TOP; l++) {
+            const double *cl = c.hr.cl[auto_of[pairs[ip]]];
+            worst_norm = fmax(worst_norm, fabs(x4[l] - x3[l]) / sqrt(cl[l] * cl[l + 2 * d]));
+            if (pairs[ip] == HC_PP && iL == 1 && fabs(x3[l]) >= 0.01 * top && fabs(x4[l] / x3[l] - 1) > worst_c) {
+              worst_c = fabs(x4[l] / x3[l] - 1);
+              l_at = l;
+            }
+          }
+        }
+    printf("  isotropic part, 4 nodes against 3: max %.2e (TT, EE, phiphi); couplings L = 2, 4 (TT, EE, phiphi): "
+           "max %.2e of sqrt(C_l C_l'); phiphi L = 2: %.2e of themselves (l = %d)\n", worst, worst_norm, worst_c, l_at);
     CHECK(worst <= 1e-4, "isotropic part not converged in its nodes: %.3g", worst);
+    CHECK(worst_norm <= 1e-4, "couplings not converged in the nodes: %.3g of sqrt(C_l C_l')", worst_norm);
+    CHECK(worst_c <= 1e-4, "phi phi's L = 2 couplings not converged in the nodes: %.3g at l = %d", worst_c, l_at);
     chain_free(&c2);
   }
+  chain_free(&c);
+}
+
+/* The couplings of a known model: the primordial modulation P_R(k)(1 + g* mu^2) of Ackerman, Carroll &
+ * Wise 2007 on Lambda-CDM's transfer functions makes
+ *   <a_lm a*_l'm> = delta_ll' C_l + g* i^(l'-l) <l m|mu^2|l' m> I_ll',
+ *   <l m|mu^2|l m> = (2l(l+1) - 2m^2 - 1)/((2l-1)(2l+3)),
+ *   <l m|mu^2|l+2 m> = sqrt(((l+1)^2 - m^2)((l+2)^2 - m^2)/((2l+1)(2l+3)^2(2l+5))),
+ * with C_l from a run without the modulation and I_l,l+2 = 4 pi int dk/k P_R Delta_l Delta_l+2 from a
+ * run with g* = 1e-12 (c_0 at dl = 2). Every m, 2 <= l <= 1000, TT; and the L = 4 coefficients vanish. */
+static void test_modulation(void) {
+#define MOD_RUN LCDM "output = tCl\nl_max_scalars = 1002\n"
+  struct cosmology iso, tiny, mod;
+  const double g_star = 0.1;
+  if (!run(MOD_RUN, &iso)) return;
+  if (!run(MOD_RUN "cl_modulation_g_star = 1e-12\n", &tiny)) {
+    chain_free(&iso);
+    return;
+  }
+  if (run(MOD_RUN "cl_modulation_g_star = 0.1\n", &mod)) {
+    const struct cl_anisotropy *an = &mod.cla.an;
+    double worst = 0, worst_l4 = 0;
+    int l_at = 0;
+    for (int l = 2; l <= 1000; l++) {
+      double c_l = iso.hr.cl[CL_TT][l], i_next = tiny.cla.an.c[HC_TT][1][0][l] / (1. + 1e-12 / 3.);
+      for (int m = -l; m <= l; m++) {
+        double mu2 = (2. * l * (l + 1.) - 2. * m * m - 1.) / ((2. * l - 1.) * (2. * l + 3.));
+        double mu2_next = sqrt(((l + 1.) * (l + 1.) - (double)m * m) * ((l + 2.) * (l + 2.) - (double)m * m) /
+                               ((2. * l + 1.) * (2. * l + 3.) * (2. * l + 3.) * (2. * l + 5.)));
+        double want = c_l * (1. + g_star * mu2), want_next = -g_star * mu2_next * i_next;
+        double e = fmax(fabs(cl_anisotropy_covariance(an, HC_TT, l, 0, m) / want - 1.),
+                        fabs(cl_anisotropy_covariance(an, HC_TT, l, 2, m) / want_next - 1.));
+        if (e > worst) {
+          worst = e;
+          l_at = l;
+        }
+      }
+      for (int d = 0; d < HC_N_DL; d++)
+        worst_l4 = fmax(worst_l4, fabs(an->c[HC_TT][d][2][l]) / sqrt(c_l * iso.hr.cl[CL_TT][l + 2 * d]));
+    }
+    printf("modulation g* = %g against Ackerman, Carroll & Wise, TT, 2 <= l <= 1000, every m: max rel. %.2e (l = %d); "
+           "|c_4| / sqrt(C C') <= %.1e\n", g_star, worst, l_at, worst_l4);
+    CHECK(worst <= 1e-4, "modulation against the closed forms: %.3g at l = %d", worst, l_at);
+    CHECK(worst_l4 <= 1e-12, "a mu^2 modulation has no L = 4 part: %.3g", worst_l4);
+    chain_free(&mod);
+  }
+  chain_free(&tiny);
+  chain_free(&iso);
+}
+
+/* A heavy vector field (1e-18 eV) is cold dark matter on the CMB's scales: its isotropic part is
+ * Lambda-CDM's within 0.1 %, and no coupling exceeds 1e-4 of sqrt(C_l C_l'). */
+static void test_heavy_field(const struct cosmology *lcdm) {
+  struct cosmology c;
+  if (!run("Omega_cdm = 0.000001\nOmega_vf = 0.264470\nm_vf = 1e-18\n" CL_RUN, &c)) return;
+  double worst_iso = 0, worst_c = 0;
+  static const int auto_of[HC_N][2] = {[HC_TT] = {CL_TT, CL_TT}, [HC_EE] = {CL_EE, CL_EE}, [HC_PP] = {CL_PP, CL_PP},
+                                       [HC_TE] = {CL_TT, CL_EE}, [HC_ET] = {CL_EE, CL_TT}, [HC_TP] = {CL_TT, CL_PP},
+                                       [HC_PT] = {CL_PP, CL_TT}, [HC_EP] = {CL_EE, CL_PP}, [HC_PE] = {CL_PP, CL_EE}};
+  for (int l = 2; l <= L_TOP; l++) {
+    for (int col = 0; col < CL_N; col++)
+      if (col == CL_TT || col == CL_EE || col == CL_PP)
+        worst_iso = fmax(worst_iso, fabs(c.hr.cl[col][l] / lcdm->hr.cl[col][l] - 1.));
+    for (int p = 0; p < HC_N; p++)
+      for (int d = 0; c.cla.an.has[p] && d < HC_N_DL && l + 2 * d <= L_TOP; d++)
+        for (int iL = (d == 0); iL < CLA_N_L; iL++) /* every coefficient but the isotropic c_0 of l' = l */
+          if (iL >= d)
+            worst_c = fmax(worst_c, fabs(c.cla.an.c[p][d][iL][l]) /
+                                        sqrt(c.hr.cl[auto_of[p][0]][l] * c.hr.cl[auto_of[p][1]][l + 2 * d]));
+  }
+  printf("VFDM 1e-18 eV: isotropic part against Lambda-CDM max %.2e (TT, EE, phiphi, l <= %d); couplings <= %.2e "
+         "of sqrt(C_l C_l')\n", worst_iso, L_TOP, worst_c);
+  CHECK(worst_iso <= 1e-3, "1e-18 eV isotropic part against Lambda-CDM: %.3g", worst_iso);
+  CHECK(worst_c <= 1e-4, "1e-18 eV couplings: %.3g of sqrt(C_l C_l')", worst_c);
   chain_free(&c);
 }
 
@@ -356,9 +456,11 @@ int main(void) {
     test_sfdm(&lcdm);
     test_limber(&lcdm);
     test_convergence(&lcdm);
+    test_heavy_field(&lcdm);
     chain_free(&lcdm);
   }
   test_sachs_wolfe();
   test_vfdm();
+  test_modulation();
   TEST_END();
 }

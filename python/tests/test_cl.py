@@ -77,6 +77,42 @@ def test_vector_field_angles():
     c.struct_cleanup()
 
 
+def test_cl_anisotropy(class_bin, tmp_path):
+    """cl_anisotropy(lmax): the bipolar coefficients of cl_anisotropy.dat, A^00_ll = (-1)^l sqrt(2l+1) C_l,
+    A^L0 = 0 for L < dl, and the error without a preferred direction."""
+    vf = {"omega_cdm": 0.0, "Omega_vf": 0.26447, "m_vf": 1e-24, "output": "tCl lCl", "l_max_scalars": 200}
+    c = Class()
+    c.set(LCDM)
+    c.set(vf)
+    c.compute()
+    an, iso = c.cl_anisotropy(), c.raw_cl()
+    ell = an["ell"]
+    assert set(an) == {"ell", "tt", "pp", "tp", "pt"}
+    assert set(an["tt"]) == {(0, 0), (2, 0), (2, 2), (4, 0), (4, 2), (4, 4)}
+    sign = np.where(ell % 2 == 0, 1.0, -1.0)
+    assert np.allclose(an["tt"][(0, 0)][2:], (sign * np.sqrt(2 * ell + 1) * iso["tt"])[2:], rtol=1e-12, atol=0)
+    assert np.all(an["pp"][(2, 2)][199:] == 0) and an["pp"][(2, 2)][198] != 0
+    assert len(c.cl_anisotropy(100)["tt"][(2, 0)]) == 101
+    text = "".join("%s = %s\n" % kv for kv in {**LCDM, **vf}.items()) + "root = %s/run_\n" % tmp_path
+    status, _, err, _ = run_class(text, tmp_path)
+    assert status == 0, err
+    f = np.loadtxt(str(tmp_path / "run_cl_anisotropy.dat"))
+    assert np.array_equal(f[:, 0], ell[2:])
+    col = 1
+    for pair in ("tt", "pp", "tp", "pt"):
+        for key in ((0, 0), (2, 0), (2, 2), (4, 0), (4, 2), (4, 4)):
+            assert np.allclose(f[:, col], an[pair][key][2:], rtol=1e-10, atol=1e-300), (pair, key)
+            col += 1
+    c.struct_cleanup()
+    lcdm = Class()
+    lcdm.set(LCDM)
+    lcdm.set({"output": "tCl", "l_max_scalars": 100})
+    lcdm.compute()
+    with pytest.raises(CosmoSevereError, match="vector field"):
+        lcdm.cl_anisotropy()
+    lcdm.struct_cleanup()
+
+
 def test_get_sources(cosmo):
     """classy's get_sources: arrays on the modes and source times; t0 peaks at recombination."""
     sources, k, tau = cosmo.get_sources()
