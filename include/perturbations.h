@@ -50,8 +50,8 @@ struct pt_precision {
   double cmb_k_step_rs;                     /* ... until the linear step dk = this 2 pi / r_s(z_star) */
   double cmb_k_max_tau0_over_l_max;         /* temperature and polarisation: k up to this l / tau_0, */
   double cmb_k_l_margin;                    /* l the sources' l_max, at least l_max_scalars + this: C_l at l
-                                               takes q well beyond l / tau_0 (with k tau_0 = 1.5 l_max
-                                               alone, unlensed TT at l_max is 5 % low) */
+                                               takes q well beyond l / tau_0, into the damping tail
+                                               (explanatory.ini: what 0, 1000 and 2000 leave) */
   double cmb_k_max_lensing_over_l_max;      /* lensing potential: k (1/Mpc) up to this l_max / 1000 Mpc */
   double cmb_k_per_decade_lensing;          /* log step between the two maxima */
   double cmb_kappa_start;                   /* sources from where the optical depth is this */

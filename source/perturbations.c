@@ -39,7 +39,7 @@ static void precision_defaults(struct pt_precision *pr) {
   pr->cmb_k_per_decade = 40;
   pr->cmb_k_step_rs = 0.05;
   pr->cmb_k_max_tau0_over_l_max = 1.5;
-  pr->cmb_k_l_margin = 1000;
+  pr->cmb_k_l_margin = 2000;
   pr->cmb_k_max_lensing_over_l_max = 0.8;
   pr->cmb_k_per_decade_lensing = 15;
   pr->cmb_kappa_start = 15;

@@ -1,7 +1,7 @@
 #!/bin/sh
 # The CMB outputs from the command line: bad input (l_max_scalars out of [2, 5000], lensing
-# without lCl, an unknown format, cl_isotropic_nodes) exits 1 naming the key; a vector field's run
-# writes the isotropic part and one file per angle; a small run
+# without lCl, an unknown format, cl_isotropic_nodes, cl_modulation_g_star) exits 1 naming the key; a
+# vector field's run writes the isotropic part, one file per angle and the couplings; a small run
 # writes cl.dat and cl_lensed.dat in CLASS's layout, and CAMB's with format = camb.
 # Prints "test_cl_cli.sh: N passed, N failed".
 . test/cli_lib.sh
@@ -18,7 +18,12 @@ printf 'output = tCl\nomega_cdm = 0\nOmega_vf = 0.26\nm_vf = 1e-24\ngamma_k = 0,
 expect_error "cl_isotropic_nodes out of range" "vfn.ini:7: key 'cl_isotropic_nodes': 0 must be in [1, 16]" "$tmp/vfn.ini"
 printf 'output = tCl\nomega_cdm = 0\nOmega_vf = 0.26\nm_vf = 1e-24\ngamma_k = 0, 1.5\nl_max_scalars = 200\nroot = %s/vf_\n' "$tmp" >"$tmp/vf.ini"
 "$CLASS_BIN" "$tmp/vf.ini" >"$tmp/out" 2>"$tmp/err"
-check "a vector field's C_l: the isotropic part and one file per angle" "[ $? -eq 0 ] && [ -s '$tmp/vf_cl.dat' ] && [ -s '$tmp/vf_cl_g0.dat' ] && [ -s '$tmp/vf_cl_g1.dat' ] && [ ! -e '$tmp/vf_cl_g2.dat' ]"
+check "a vector field's C_l: the isotropic part, one file per angle, the couplings" "[ $? -eq 0 ] && [ -s '$tmp/vf_cl.dat' ] && [ -s '$tmp/vf_cl_g0.dat' ] && [ -s '$tmp/vf_cl_g1.dat' ] && [ ! -e '$tmp/vf_cl_g2.dat' ] && [ -s '$tmp/vf_cl_anisotropy.dat' ]"
+check "cl_anisotropy.dat: l = 2 .. 200, 7 columns (TT: L, dl = 00 20 22 40 42 44)" "[ \"\$(grep -v '^#' '$tmp/vf_cl_anisotropy.dat' | awk 'END {print \$1, NF}')\" = '200 7' ]"
+printf 'output = tCl, mPk\ncl_modulation_g_star = 0.1\nl_max_scalars = 200\n' >"$tmp/gmpk.ini"
+expect_error "the test modulation with mPk" "gmpk.ini:2: key 'cl_modulation_g_star': the modulation acts on the C_l only" "$tmp/gmpk.ini"
+printf 'output = tCl\ncl_modulation_g_star = -1.5\nl_max_scalars = 200\n' >"$tmp/gneg.ini"
+expect_error "a modulation making P_R negative" "gneg.ini:2: key 'cl_modulation_g_star': -1.5 must be in (-1, 10)" "$tmp/gneg.ini"
 
 printf 'output = tCl, pCl, lCl\nlensing = yes\nl_max_scalars = 300\ndelta_l_max = 300\ndelta_l_max_tp = 300\nroot = %s/run_\n' "$tmp" >"$tmp/good.ini"
 "$CLASS_BIN" "$tmp/good.ini" >"$tmp/out" 2>"$tmp/err"
