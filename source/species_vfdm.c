@@ -15,7 +15,14 @@
  * equation. We integrate ln rho_A and evaluate y = 2m/H and Omega_A = rho_A/rho_T at each step
  * from the H of the background, which is the same system with nothing left to drift: rho_A is then
  * a function of this species' variables alone (two fields and CDM can be mixed), and y is 2m/H
- * exactly. The fourth line is eq. metric_shear_eq projected on the field's direction,
+ * exactly. The third line as written, with w_T of the species alone, is that definition only without
+ * shear: with H^2 = rho_T + rho_shear the exact rate is y'/y = -dlnH/dN
+ * = [3 (rho_T + p_T) - rho_shear'] / (2 H^2), and the paper's makes y ∝ rho_T^(-1/2), i.e.
+ * y / (2m/H) = sqrt((1 - Omega_sigma(a_start)) / (1 - Omega_sigma(a))). class.VFDM integrates it so
+ * (and kappa = k^2/(2 m a H_conf) likewise, as kappa' = (3 w_T/2 - 1/2) kappa): at 1e-26 eV, where
+ * Omega_sigma = 9.3e-3 before the oscillation, its field oscillates and disperses as one 0.45 % and
+ * 0.48 % lighter from then on, 1.2 % / 4.0 % in P near the cut-off at gamma_k = 0 (README, issue 14;
+ * test/test_vfdm_light.c checks the formula on its files). The fourth line is eq. metric_shear_eq projected on the field's direction,
  * sigma_A' = -2 sigma_A - 12 a^2 p_A / H_conf, which is the paper's form with
  * Omega_A = a^2 rho_A / H_conf^2 (rho_A over the critical density, shear included). With the first
  * two lines it gives, for Sigma_A = sigma_A + 2 a rho_A s g / m (s, c: sin, cos through the cut-off
@@ -78,11 +85,20 @@
  * reaches FIELD_Y_START_MAX, if earlier); before, they are the super-horizon attractor series
  * (vfdm_pt_attractor, relative error ~ (k tau)^10 and y^5) of the current eta, evaluated
  * algebraically (the early approximation, vfdm_pt_early_until), so the start of the mode does not
- * matter. Integrating them early does harm: integration errors along the solution delta_L1 ∝ a
- * (delta rho_A / rho_A ∝ a^3) grow like a relative to the attractor until horizon entry.
- * Measured at 1e-24 eV, gamma_k = 0, default precision, max |dP/P| where P/P_LCDM >= 0.1 (near the
- * cut-off), against 0.05: 0.13 % (0.003), 0.073 % (0.01), 0.023 % (0.03), 0.030 % (0.1); the modes
- * started ten times earlier with 0.05: 0.003 % (with 0.01: 0.075 %). */
+ * matter. The start of the field's variables does, at gamma_k != pi/2, and not through integration
+ * errors (it is the same at any tolerance and in class.VFDM): outside the horizon the longitudinal
+ * pair has, beside the attractor (delta_L1 = const), the solution delta_L1 ∝ a, and the baryons'
+ * share f_b = rho_b/rho_T ∝ a of the expansion drives it at resonance: theta = y (1 + f_b/4) grows as
+ * a^(2 - f_b/4), delta_L0 = -delta_L1 (4 kappa + y)/(4 kappa theta) follows, and delta_L1' - delta_L1
+ * = (f_b/4) delta_L1, so delta_L1 = delta_L1,attractor (1 + (f_b/4) ln(a/a_start)). The adiabatic
+ * conditions fix only the attractor's amplitude: the paper's equations leave P(gamma_k = 0) depending
+ * on ln a_start, by (f_b at horizon entry) ~ m^(-1/2). Measured, max |dP/P| one decade earlier
+ * (0.005): 1.1 % / 2.4 % at 1e-26 eV where P/P_LCDM >= 0.5 / 0.1 (a tenth of it with a tenth of the
+ * baryons; 1e-5 at gamma_k = pi/2); 0.03 % / 0.11 % at 1e-24 eV. 0.05 is class.VFDM's default start
+ * (its start_large_k_at_tau_h_over_tau_k; the references' hp.pre has 0.01, 0.70 % / 1.56 % at 1e-26 eV,
+ * gamma_k = 0). Earlier measurements at 1e-24 eV, gamma_k = 0, default precision, max |dP/P| where
+ * P/P_LCDM >= 0.1, against 0.05: 0.13 % (0.003), 0.073 % (0.01), 0.023 % (0.03), 0.030 % (0.1); the
+ * modes (every species) started ten times earlier with 0.05: 0.003 %. */
 #define VFDM_START_K_OVER_AH_DEFAULT 0.05
 /* Without the metric shear (vf_geometry = frw) the modes have no adiabatic attractor, and P depends
  * on when they start. On the series of vfdm_pt_attractor the field's momentum is
@@ -514,7 +530,7 @@ static void vfdm_pt_background_now(const struct pt_mode *m, int is, struct vfdm_
   b->rho = m->bg.rho[is];
   field_trig_cut_1mc(var[VFDM_THETA], self->theta_cutoff, &b->sin_t, &b->cos_t, &b->one_m_cos);
   b->y = 2. * ma / m->bg.conf_H;
-  b->kappa = m->k2 / (2. * ma * m->bg.conf_H);
+  b->kappa = m->k2 / (2. * ma * m->bg.conf_H); /* from the full H_conf, shear included (not integrated: top of file) */
   b->four_kappa_y = 4. * b->kappa + b->y;
   b->D_over_y = 1. + 4. * b->kappa / b->y;
   b->cos2_g = m->cos_gamma * m->cos_gamma;
