@@ -90,7 +90,8 @@
  * pair has, beside the attractor (delta_L1 = const), the solution delta_L1 ∝ a, and the baryons'
  * share f_b = rho_b/rho_T ∝ a of the expansion drives it at resonance: theta = y (1 + f_b/4) grows as
  * a^(2 - f_b/4), delta_L0 = -delta_L1 (4 kappa + y)/(4 kappa theta) follows, and delta_L1' - delta_L1
- * = (f_b/4) delta_L1, so delta_L1 = delta_L1,attractor (1 + (f_b/4) ln(a/a_start)). The adiabatic
+ * = (f_b/4) delta_L1, so delta_L1 = delta_L1,attractor (1 + (f_b/4) ln(a/a_start)) (on the modes to
+ * 1.5 %: test/test_vfdm_light.c). The adiabatic
  * conditions fix only the attractor's amplitude: the paper's equations leave P(gamma_k = 0) depending
  * on ln a_start, by (f_b at horizon entry) ~ m^(-1/2). Measured, max |dP/P| one decade earlier
  * (0.005): 1.1 % / 2.4 % at 1e-26 eV where P/P_LCDM >= 0.5 / 0.1 (a tenth of it with a tenth of the

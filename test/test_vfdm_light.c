@@ -11,9 +11,10 @@
  *      agrees with us: checked to the issue's 1 % / 3 %, at our default start and at class.VFDM's.
  *   3. at gamma_k = 0 the answer depends on when the longitudinal field variables leave their super-horizon
  *      attractor, logarithmically and in both codes alike (the baryons' share of the expansion, ∝ a, drives
- *      the solution delta_L1 ∝ a of eqs. eq_mov_delta0_L, eq_mov_delta1_L at resonance: a ln a). Checked:
- *      one decade earlier moves P by about 1 % where P/P_LCDM >= 0.5, nothing at gamma_k = pi/2, and a tenth
- *      of that with a tenth of the baryons. */
+ *      the solution delta_L1 ∝ a of eqs. eq_mov_delta0_L, eq_mov_delta1_L at resonance: delta_L1 gains
+ *      (f_b/4) ln(a/a_start), f_b = rho_b/rho_T; README). Checked: that gain per decade of start on the modes
+ *      (to 5 %); one decade earlier moves P by about 1 % where P/P_LCDM >= 0.5, nothing at gamma_k = pi/2,
+ *      and a tenth of that with a tenth of the baryons. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -225,7 +226,58 @@ static void spectra_against_class_vfdm(void) {
   chain_free(&base);
 }
 
+/* delta_L1 of the mode k = 0.06736/Mpc, gamma_k = 0, at a (a history row, interpolated in ln a); NAN if absent */
+static double delta_L1_at(const struct cosmology *r, double a) {
+  for (int i = 0; i < r->pt.n_history; i++) {
+    const struct pt_history *h = &r->pt.history[i];
+    if (h->index_angle != 0) continue;
+    int ca = -1, cl = -1;
+    for (int c = 0; c < h->n_col; c++) {
+      if (strcmp(h->col_name[c], "a") == 0) ca = c;
+      if (strcmp(h->col_name[c], "delta1L_vf") == 0) cl = c;
+    }
+    if (ca < 0 || cl < 0) return NAN;
+    for (int j = 0; j + 1 < h->n_rows; j++) {
+      const double *r0 = h->row + (size_t)j * h->n_col, *r1 = r0 + h->n_col;
+      if (r0[ca] <= a && a <= r1[ca]) {
+        double u = log(a / r0[ca]) / log(r1[ca] / r0[ca]);
+        return (1 - u) * r0[cl] + u * r1[cl];
+      }
+    }
+  }
+  return NAN;
+}
+
+/* The derivation of item 3: outside the horizon delta_L1 gains (f_b/4) ln(a/a_start) over its attractor, so
+ * starting one decade earlier adds (f_b/4) ln 10 at a (f_b = rho_b/rho_T at a, ∝ a). Modes k = 0.06736/Mpc
+ * started at k/aH = 5e-4 and 5e-5 (a = 1.6e-8, 1.6e-9), compared at a = 3e-7 and 1e-6 (k tau = 0.01, 0.03). */
+static void resonance(void) {
+  struct cosmology r1, r2;
+  static const char *const out = "k_output_values = 0.06736\n";
+  char e1[256], e2[256];
+  snprintf(e1, sizeof e1, "%svf_start_k_over_aH = 0.0005\n", out);
+  snprintf(e2, sizeof e2, "%svf_start_k_over_aH = 0.00005\n", out);
+  if (run(e1, &r1) && run(e2, &r2)) {
+    static const double at[2] = {3e-7, 1e-6};
+    for (int i = 0; i < 2; i++) {
+      struct bg_point pt;
+      vf_err err;
+      CHECK(background_at_loga(&r1.ba, log(at[i]), &pt, &err) == VF_OK, "background: %s", err.msg);
+      double rho_b = 0;
+      for (int s = 0; s < r1.ba.n_species; s++)
+        if (strcmp(r1.ba.type[s]->name, "b") == 0) rho_b = pt.rho[s];
+      double predicted = rho_b / pt.rho_tot / 4. * log(10.), measured = delta_L1_at(&r2, at[i]) / delta_L1_at(&r1, at[i]) - 1;
+      printf("a = %.0e: delta_L1 started a decade earlier is higher by %.4e; (f_b/4) ln 10 = %.4e\n", at[i], measured,
+             predicted);
+      CHECK(fabs(measured / predicted - 1) < 0.05, "delta_L1 a decade earlier: %.4e, predicted %.4e", measured, predicted);
+    }
+  }
+  chain_free(&r2);
+  chain_free(&r1);
+}
+
 int main(void) {
+  resonance();
   spectra_against_class_vfdm();
   TEST_END();
 }
