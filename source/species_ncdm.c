@@ -157,7 +157,8 @@ static int mass_residual(double M, void *p, double *r, vf_err *err) {
   return VF_OK;
 }
 
-/* A list of N_ncdm values: *value is entry `index`; absent keeps it. */
+/* A list of N_ncdm values: *value is entry `index`; absent keeps it. With N_ncdm = 0 the list is
+ * not used (a note), as in CLASS, which reads these lists only for N_ncdm > 0. */
 static int read_entry(struct ini *ini, const char *key, int n_states, int index, double *value, int *found,
                       vf_err *err) {
   double list[NCDM_MAX];
@@ -165,6 +166,11 @@ static int read_entry(struct ini *ini, const char *key, int n_states, int index,
   VF_TRY(err, ini_get_double_list(ini, key, list, NCDM_MAX, &n, found, err));
   if (!*found) return VF_OK;
   char where[256];
+  if (n_states == 0) { /* as CLASS reads it: with no massive state the lists are not read */
+    ini_note(ini, "%s: not used: N_ncdm = 0 (give N_ncdm for massive neutrinos)", ini_where(ini, key, where, sizeof where));
+    *found = 0;
+    return VF_OK;
+  }
   VF_CHECK(err, n == n_states, "%s: %d value(s) for N_ncdm = %d states", ini_where(ini, key, where, sizeof where),
            n, n_states);
   if (index < n) *value = list[index];

@@ -61,6 +61,12 @@ static int sfdm_read(void *data, struct ini *ini, struct background *ba, int *ac
   VF_TRY(err, field_ignore_shooting_keys(ini, ba, "class.SFDM", "attractor_ic_scf", "scf_tuning_index",
                                          "scf_parameters", n_ignored, err));
   *active = have_Omega && self->Omega0 > 0;
+  if (!*active && have_mass) { /* a mass alone is not a field: say so rather than drop it silently */
+    char at[256];
+    const char *mkey = ini_lookup(ini, "m_sf") ? "m_sf" : "scf_parameters";
+    ini_note(ini, "%s: no scalar field: its abundance (Omega_sf, omega_sf or Omega_scf) is %s", ini_where(ini, mkey, at, sizeof at),
+             have_Omega ? "0" : "not given");
+  }
   char where[256];
   if (*active)
     VF_CHECK(err, have_mass, "%s: a scalar field needs its mass: give m_sf (eV)",

@@ -215,6 +215,12 @@ static int vfdm_read(void *data, struct ini *ini, struct background *ba, int *ac
                                          "vf_parameters", n_ignored, err));
 
   *active = have_Omega && self->Omega0 > 0;
+  if (!*active && have_mass) { /* a mass alone is not a field: say so rather than drop it silently */
+    char at[256];
+    const char *mkey = ini_lookup(ini, "m_vf") ? "m_vf" : "vf_parameters";
+    ini_note(ini, "%s: no vector field: its abundance (Omega_vf or omega_vf) is %s", ini_where(ini, mkey, at, sizeof at),
+             have_Omega ? "0" : "not given");
+  }
   if (*active) note_class_vfdm_geometry(ini);
   if (*active)
     VF_CHECK(err, have_mass, "%s: a vector field needs its mass: give m_vf (eV)",

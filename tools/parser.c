@@ -89,7 +89,7 @@ void ini_problem(struct ini *ini, const char *absent_key, const char *fmt, ...) 
 }
 
 void ini_note(struct ini *ini, const char *fmt, ...) {
-  char text[1024];
+  char text[8192]; /* a note may list 40 keys with their places (input_class.c) */
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(text, sizeof text, fmt, ap);
