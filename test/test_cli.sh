@@ -99,6 +99,31 @@ expect_ok "CLASS precision file" "$tmp/plain.ini" "$tmp/class.pre"
 expect_text "CLASS precision file: one note" "$tmp/err" "not used, CLASS parameters of options not selected here or precision parameters of CLASS algorithms vfclass does not have (3): "
 expect_text "CLASS precision file: keys named" "$tmp/err" "k_step_sub (${tmp}/class.pre:3), hyper_x_min (${tmp}/class.pre:4), evolver (${tmp}/class.pre:5)"
 
+# CLASS's precision files are written without blanks around '=' and with integers as "1000."
+printf 'l_linstep=25\ndelta_l_max = 1000.\nrecfast_Nz0=100000\n' >"$tmp/class2.pre"
+expect_ok "CLASS precision layout" "$tmp/plain.ini" "$tmp/class2.pre"
+expect_text "CLASS precision layout: not used" "$tmp/err" "recfast_Nz0 (${tmp}/class2.pre:3)"
+
+# CLASS reads the massive-neutrino lists only for N_ncdm > 0 (its explanatory.ini: 'N_ncdm =' and
+# 'm_ncdm = 0.06'): not used, with a note; with N_ncdm > 0 a list of the wrong length is an error
+printf 'N_ncdm =\nm_ncdm = 0.06\nT_ncdm = 0.71611\n' >"$tmp/ncdm0.ini"
+expect_ok "m_ncdm with N_ncdm = 0" "$tmp/ncdm0.ini"
+expect_text "m_ncdm with N_ncdm = 0: note" "$tmp/err" "ncdm0.ini:2: key 'm_ncdm': not used: N_ncdm = 0"
+printf 'N_ncdm = 2\nm_ncdm = 0.06\n' >"$tmp/ncdm2.ini"
+expect_error "m_ncdm too short" "ncdm2.ini:2: key 'm_ncdm': 1 value(s) for N_ncdm = 2 states" "$tmp/ncdm2.ini"
+
+# a field's mass without its abundance is no field, and says so
+printf 'scf_parameters = 1e-22, 1e-16\n' >"$tmp/massonly.ini"
+expect_ok "mass without abundance" "$tmp/massonly.ini"
+expect_text "mass without abundance: note" "$tmp/err" "massonly.ini:1: key 'scf_parameters': no scalar field: its abundance (Omega_sf, omega_sf or Omega_scf) is not given"
+
+# the options of CLASS's own files that vfclass does not have, all in one run (default.ini: HyRec;
+# base_2015/2018: halofit), while the ones it has (one massive neutrino, lensed C_l) are no problem
+printf 'N_ncdm = 1\nm_ncdm = 0.06\nnon linear = halofit\noutput = tCl,pCl,lCl,mPk\nlensing = yes\nrecombination = HyRec\n' >"$tmp/planck.ini"
+expect_error "HyRec and halofit in one run" "the input has 2 problems" "$tmp/planck.ini"
+expect_text "HyRec and halofit: halofit" "$tmp/err" "planck.ini:3: key 'non linear': 'halofit' is not computed by vfclass; available: none"
+expect_text "HyRec and halofit: HyRec" "$tmp/err" "planck.ini:6: key 'recombination': recombination = HyRec is not supported"
+
 # values that look like mistakes
 printf 'gamma_k = 0, 45, 90\n' >"$tmp/degrees.ini"
 expect_error "gamma_k in degrees" "degrees.ini:1: key 'gamma_k': angle 45 is outside [0, pi]: the angles are in radians (45 degrees = 0.785398 rad)" "$tmp/degrees.ini"
