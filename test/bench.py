@@ -2,10 +2,11 @@
 """make bench: wall and CPU seconds and peak memory of each benchmark case, to the millisecond.
 
 Cases: test/bench/<case>.ini on top of test/bench/cosmology.ini. Each case runs RUNS times; the
-fastest run (wall) is reported with its CPU time, and the largest peak memory of all runs. The
-issue targets are in the README; the SFDM one is a ratio, printed at the end with that of the
-massive neutrinos (lcdm-nu).
-usage: test/bench.py [class binary] (default ./class; CLASS_BIN in the environment also works)
+fastest run (wall) is reported with its CPU time, the median wall time beside it, and the largest
+peak memory of all runs. The issue targets are in the README; the ratios among them (SFDM / LCDM,
+massive neutrinos / LCDM, lcdm-cl / CLASS, vfdm-cl / twice class.VFDM) are printed at the end.
+usage: test/bench.py [class binary] (default ./class; CLASS_BIN in the environment also works);
+BENCH_CASES="vfdm-cl lcdm-cl" in the environment runs only those cases.
 """
 import os
 import subprocess
@@ -13,9 +14,12 @@ import sys
 import tempfile
 import time
 
-CASES = ["lcdm", "lcdm-nu", "vfdm3", "vfdm-light", "sfdm", "lcdm-cl"]
+CASES = ["lcdm", "lcdm-nu", "vfdm3", "vfdm-light", "sfdm", "lcdm-cl", "vfdm-cl"]
 # CLASS v3.3.4 on this machine kind for the lcdm-cl input (../shared/reference/README.md), wall s
 CLASS_LCDM_CL_WALL = 1.99
+# class.VFDM, the vfdm-cl input at one angle (theta_Ak = 0), same machine kind, median of 5, wall s;
+# issue 14's target for vfdm-cl is at most twice that
+CLASS_VFDM_CL_WALL = 4.02
 RUNS = 5
 
 
@@ -42,23 +46,35 @@ def main():
     if not os.access("/usr/bin/time", os.X_OK):
         sys.exit("make bench needs /usr/bin/time for CPU time and peak memory (Debian package 'time')")
     os.makedirs("output", exist_ok=True)
-    print("%-12s %10s %10s %12s  %s" % ("case", "wall [s]", "CPU [s]", "peak [MiB]", "status"))
+    print("%-12s %10s %10s %12s %12s  %s" % ("case", "wall [s]", "CPU [s]", "peak [MiB]", "median [s]", "status"))
     best = {}
     tmp = tempfile.mkdtemp()
-    for case in CASES:
+    cases = os.environ.get("BENCH_CASES", "").split() or CASES
+    for case in cases:
         runs = [run_once(binary, case, tmp) for _ in range(RUNS)]
         wall, cpu, _, _ = min(runs)
         peak = max(r[2] for r in runs)
         errors = [r[3] for r in runs if r[3] is not None]
         best[case] = wall
         status = "error: " + errors[0] if errors else "ok"
-        print("%-12s %10.3f %10.3f %12.1f  %s" % (case, wall, cpu, peak, status))
+        median = sorted(r[0] for r in runs)[len(runs) // 2]
+        print("%-12s %10.3f %10.3f %12.1f %12.3f  %s" % (case, wall, cpu, peak, median, status))
     os.remove(os.path.join(tmp, "time"))
     os.rmdir(tmp)
-    print("sfdm / lcdm wall: %.2f" % (best["sfdm"] / best["lcdm"]))
-    print("lcdm-nu / lcdm wall: %.2f" % (best["lcdm-nu"] / best["lcdm"]))
-    print("lcdm-cl / CLASS v3.3.4 (%.2f s) wall: %.2f" % (CLASS_LCDM_CL_WALL, best["lcdm-cl"] / CLASS_LCDM_CL_WALL))
+    ratio_lines(best)
 
+
+def ratio_lines(best):
+    """The ratios of the README's targets, of the cases that ran."""
+    if "sfdm" in best and "lcdm" in best:
+        print("sfdm / lcdm wall: %.2f" % (best["sfdm"] / best["lcdm"]))
+    if "lcdm-nu" in best and "lcdm" in best:
+        print("lcdm-nu / lcdm wall: %.2f" % (best["lcdm-nu"] / best["lcdm"]))
+    if "lcdm-cl" in best:
+        print("lcdm-cl / CLASS v3.3.4 (%.2f s) wall: %.2f" % (CLASS_LCDM_CL_WALL, best["lcdm-cl"] / CLASS_LCDM_CL_WALL))
+    if "vfdm-cl" in best:
+        print("vfdm-cl / (2 x class.VFDM, %.2f s) wall: %.2f" % (2 * CLASS_VFDM_CL_WALL,
+                                                               best["vfdm-cl"] / (2 * CLASS_VFDM_CL_WALL)))
 
 if __name__ == "__main__":
     main()
