@@ -1,5 +1,6 @@
 """Shared by the figure scripts: runs ./class on an ini made from a dict (cached in output/figures/ by
-content: a rerun with the same input reuses the files), reads CLASS-format files, saves PNGs.
+content: a rerun with the same input and the same ./class build reuses the files), reads CLASS-format
+files, saves PNGs.
 Each figure script is one command: /usr/bin/python3 python/figures/figN_*.py (after `make`)."""
 import os
 import re
@@ -45,6 +46,13 @@ def _value(v):
     return str(v)
 
 
+def build_stamp(path):
+    """Size and modification time of a built file (./class, the classy module): a rebuild changes it,
+    and the cached runs made with the previous build are made again."""
+    st = os.stat(path)
+    return "%s %d %d" % (path, st.st_size, st.st_mtime_ns)
+
+
 def run(name, params):
     """./class on params (written to output/figures/<name>.ini); returns the root of its files."""
     os.makedirs(OUT, exist_ok=True)
@@ -52,16 +60,18 @@ def run(name, params):
     text = "".join("%s = %s\n" % (k, _value(v)) for k, v in params.items()) + "root = %s\n" % root
     ini = os.path.join(OUT, name + ".ini")
     done = os.path.join(OUT, name + ".done")
-    if os.path.exists(done) and open(ini).read() == text:
+    if not os.path.exists(CLASS_BIN):
+        sys.exit("figures: %s not found: run `make` first" % CLASS_BIN)
+    stamp = build_stamp(CLASS_BIN)
+    if os.path.exists(done) and open(ini).read() == text and open(done).read() == stamp:
         return root
     with open(ini, "w") as f:
         f.write(text)
-    if not os.path.exists(CLASS_BIN):
-        sys.exit("figures: %s not found: run `make` first" % CLASS_BIN)
     result = subprocess.run([CLASS_BIN, ini], capture_output=True, text=True)
     if result.returncode != 0:
         sys.exit("figures: ./class %s failed:\n%s" % (ini, result.stderr))
-    open(done, "w").close()
+    with open(done, "w") as f:
+        f.write(stamp)
     return root
 
 

@@ -13,16 +13,18 @@ a sign fixed by dl and L), so the curves are smooth in l. Rows: (L, dl) = (2, 0)
 (4, 2), (4, 4). Unlensed spectra to l_max_scalars = 2500, default precision, 1e-22 to 1e-26 eV.
 
 The coefficients come from classy (`make python` first); a run's coefficients are cached in
-output/figures/fig11_<mass>.npz with its input, so a rerun only plots. Needs Class.cl_anisotropy;
-without it the script stops and says so. Run time: not measured yet (the method was not on this
-branch when the script was written); expect about five vfclass runs of lensed C_l with a vector field."""
+output/figures/fig11_<mass>.npz with its input and the module's build, so a rerun only plots. Needs Class.cl_anisotropy;
+without it the script stops and says so. Run time measured: 91 s wall / 66 CPU s for the five runs on
+this 2-core machine while others used it (load about 5), 1.5 s from the cache. It prints the largest
+|normalised coefficient| of each mass (1e-24 eV: TT A^20_ll/A^00_ll 5.2e-4, phiphi 9.6e-3; L = 4 at
+most 3.4e-5). The y axes are symmetric-logarithmic, linear within +-1e-6."""
 import json
 import os
 import sys
 
 import numpy as np
 
-from common import OUT, mass_label, plt, save, vfdm
+from common import OUT, build_stamp, mass_label, plt, save, vfdm
 
 try:
     from classy import Class
@@ -52,7 +54,7 @@ def coefficients(m):
     """{'ell': l, (pair, L, dl): A^{L0}_{l,l+dl}} for mass m, from classy or the cache."""
     params = vfdm(m, **CL)
     path = os.path.join(OUT, "fig11_m%d.npz" % round(-np.log10(m)))
-    text = json.dumps(params, sort_keys=True)
+    text = json.dumps(params, sort_keys=True) + "\n" + build_stamp(sys.modules["classy"].__file__)
     if os.path.exists(path):
         cached = np.load(path)
         if str(cached["params"]) == text:

@@ -19,6 +19,8 @@ def test_figure(script, tmp_path):
     figures = tmp_path / "python" / "figures"
     shutil.copytree(os.path.join(ROOT, "python", "figures"), figures)
     shutil.copy(os.path.join(ROOT, "python", "classfile.py"), tmp_path / "python")
+    for module in glob.glob(os.path.join(ROOT, "python", "classy*.so")):  # Fig. 11 calls classy
+        shutil.copy(module, tmp_path / "python")
     env = dict(os.environ, CLASS_BIN=CLASS_BIN)
     start = time.monotonic()
     result = subprocess.run([sys.executable, str(figures / os.path.basename(script))], capture_output=True,
