@@ -4,9 +4,9 @@ gamma_k = pi/2 against gamma_k = 0 (lower row, the per-angle spectra C_l(gamma) 
 cl_lensed_g<i>.dat, raw_cl(gamma_k=...) / lensed_cl(gamma_k=...): the spectra if every mode had
 that angle, class.VFDM's tCl at theta_Ak = gamma). TT is lensed, phiphi unlensed; l_max_scalars = 2500,
 default precision (cl_isotropic_nodes = 3). Six runs of ./class (five masses and Lambda-CDM), cached
-in output/figures/ like the other figures: measured 47 s wall / 56 CPU s for all six on this 2-core
-machine while others used it (load 3-4), 114 s / 76 CPU s at load 5 with the couplings of the
-anisotropic part computed too, 1.5 s for a rerun from the cache. It prints the largest
+in output/figures/ like the other figures: measured 38 s wall / 71 CPU s for all six on this 2-core
+machine, quiet (69 s wall while others used it, load 3; test_figures allows 60 s), 1.5 s for a
+rerun from the cache. It prints the largest
 differences of each mass (1e-24 eV: lensed TT 0.29 %, phiphi 31 % at l = 2500; pi/2 against 0:
 TT 0.35 %, phiphi 6.2 %). The y axes are symmetric-logarithmic, linear within +-0.01 %."""
 import numpy as np

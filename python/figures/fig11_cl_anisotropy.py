@@ -14,8 +14,8 @@ a sign fixed by dl and L), so the curves are smooth in l. Rows: (L, dl) = (2, 0)
 
 The coefficients come from classy (`make python` first); a run's coefficients are cached in
 output/figures/fig11_<mass>.npz with its input and the module's build, so a rerun only plots. Needs Class.cl_anisotropy;
-without it the script stops and says so. Run time measured: 91 s wall / 66 CPU s for the five runs on
-this 2-core machine while others used it (load about 5), 1.5 s from the cache. It prints the largest
+without it the script stops and says so. Run time measured: 32 s wall / 59 CPU s for the five runs on
+this 2-core machine, quiet (91 s while others used it, load about 5), 1.5 s from the cache. It prints the largest
 |normalised coefficient| of each mass (1e-24 eV: TT A^20_ll/A^00_ll 5.2e-4, phiphi 9.6e-3; L = 4 at
 most 3.4e-5). The y axes are symmetric-logarithmic, linear within +-1e-6."""
 import json
