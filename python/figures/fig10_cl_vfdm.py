@@ -38,8 +38,9 @@ for i, m in enumerate(MASSES):
     _, tt2, pp2 = spectra(root, "_g1")
     assert np.array_equal(l_vf, l)
     color = "C%d" % i
-    print("%s: max |difference| TT %.3g %%, phiphi %.3g %%; pi/2 against 0: TT %.3g %%, phiphi %.3g %%" % (
-        mass_label(m), *[100 * np.abs(x).max() for x in (tt / tt_cdm - 1, pp / pp_cdm - 1, tt2 / tt0 - 1, pp2 / pp0 - 1)]))
+    largest = [100 * np.abs(x).max() for x in (tt / tt_cdm - 1, pp / pp_cdm - 1, tt2 / tt0 - 1, pp2 / pp0 - 1)]
+    print("%s: max |difference| TT %.3g %%, phiphi %.3g %%; pi/2 against 0: TT %.3g %%, phiphi %.3g %%"
+          % (mass_label(m), *largest))
     axes[0, 0].plot(l, 100 * (tt / tt_cdm - 1), color=color, label=mass_label(m))
     axes[0, 1].plot(l, 100 * (pp / pp_cdm - 1), color=color)
     axes[1, 0].plot(l, 100 * (tt2 / tt0 - 1), color=color)

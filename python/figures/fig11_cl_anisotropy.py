@@ -107,8 +107,9 @@ for col, pair in enumerate(PAIRS):
             label = r"$A^{%d0,%s}_{\ell,%s} / N_{\ell,%s}$" % (L, X, second, second)
         ax.set_ylabel(label, fontsize=9)
     axes[-1, col].set_xlabel(r"$\ell$")
-    axes[0, col].set_title(r"$%s$, frame of the field direction; "
-                           r"$N_{\ell,\ell'} = (-1)^\ell \sqrt{A^{00}_{\ell\ell} A^{00}_{\ell'\ell'}}$" % X, fontsize=10)
+    title = r"$%s$, frame of the field direction; " % X
+    title += r"$N_{\ell,\ell'} = (-1)^\ell \sqrt{A^{00}_{\ell\ell} A^{00}_{\ell'\ell'}}$"
+    axes[0, col].set_title(title, fontsize=10)
 axes[0, 0].legend(fontsize=8)
 fig.tight_layout()
 save(fig, "fig11_cl_anisotropy")
