@@ -10,7 +10,8 @@
  * twice that order on (-1, 1) (exact for even polynomials of degree < 4 x nodes; the integrand is
  * smooth in mu). This is what a likelihood reads (cl.dat); it is lensed as it is (the lensing of the
  * anisotropic part's couplings is second order in them). The same nodes give the couplings of l to
- * l' = l, l + 2, l + 4 (cl_anisotropy.h), written to <root>cl_anisotropy.dat. */
+ * l' = l, l + 2, l + 4 (cl_anisotropy.h), written to <root>cl_anisotropy.dat (cl_anisotropy = no skips
+ * them: the nodes then sample only the C_l's multipoles, about 30 % less work). */
 #ifndef VF_CL_ANGLES_H
 #define VF_CL_ANGLES_H
 
@@ -32,7 +33,8 @@ struct cl_angles {
   int active;                        /* C_l outputs and a vector field or a modulation */
   int field;                         /* the sources depend on the angle (a vector field) */
   double g_star;                     /* cl_modulation_g_star (0: none) */
-  int n_nodes;                       /* cl_isotropic_nodes (default 3) */
+  int couplings;                     /* cl_anisotropy = yes (default): the couplings and their file */
+  int n_nodes;                       /* cl_isotropic_nodes (default 4 with the couplings, 3 without) */
   double mu[CL_ANGLES_MAX_NODES], w[CL_ANGLES_MAX_NODES];
   int n_angles;                      /* the input's gamma_k: per-angle spectra */
   struct harmonic hr[PT_MAX_ANGLES];
@@ -42,7 +44,8 @@ struct cl_angles {
   struct cl_anisotropy an;           /* the couplings */
 };
 
-/* Reads cl_isotropic_nodes and cl_modulation_g_star; n_vf the vector fields, output the PT_OUT_* bits. */
+/* Reads cl_isotropic_nodes, cl_anisotropy and cl_modulation_g_star; n_vf the vector fields, output the
+ * PT_OUT_* bits. */
 int cl_angles_read(struct cl_angles *ca, struct ini *ini, int n_vf, int output, vf_err *err);
 /* Per-angle spectra from pt's angles, the isotropic ones into *iso (and *iso_le with lensing), from
  * modes at the nodes made from pt_input (the perturbation inputs as read). tr_settings and hr_settings

@@ -11,18 +11,21 @@
  * Its bipolar spherical harmonic coefficients (Hajian & Souradeep 2003:
  * <a_lm a*_l'm'> = sum_LM A^LM_ll' (-1)^m' C^LM_(l m l' -m')), only M = 0 here, are
  *   A^L0_ll' = i^(l'-l) sqrt((2l + 1)(2l' + 1)/(2L + 1)) (l L l'; 0 0 0) c_L(l, l'),
- * so A^00_ll = (-1)^l sqrt(2l + 1) C_l, C_l the isotropic part (cl.dat). Given for L = 0, 2, 4 and
+ * so A^00_ll = (-1)^l sqrt(2l + 1) C_l, C_l the isotropic part (cl.dat). Given for L = 0, 2, 4, 6 and
  * l' = l, l + 2, l + 4 (A^L0_ll' = 0 for l' - l > L); the pairs XY and YX both, since A^L0_(l+dl) l of XY
  * is A^L0_l (l+dl) of YX. The mu integral is on the cl_isotropic_nodes positive nodes of the
  * Gauss-Legendre rule of twice that order on (-1, 1), exact for even polynomials of degree
- * < 4 x nodes. */
+ * < 4 x nodes: c_L is exact while I(mu) has no Legendre part beyond 4 nodes - 1 - L. At 1e-26 eV
+ * (phi phi's c_2, c_4, c_6, c_8 up to 2.8, 1.1, 0.044, 1e-3 of C_l) 4 nodes give c_0 ... c_6 to 7e-5
+ * of C_l, 3 nodes c_6 not at all; hence 4 nodes by default with the couplings (cl_angles.h). L = 8
+ * and beyond (1e-3 of C_l there, 1e-6 at 1e-24 eV) are left out. */
 #ifndef VF_CL_ANISOTROPY_H
 #define VF_CL_ANISOTROPY_H
 
 #include "error.h"
 #include "harmonic.h"
 
-#define CLA_N_L 3 /* L = 0, 2, 4 */
+#define CLA_N_L 4 /* L = 0, 2, 4, 6 */
 
 struct cl_anisotropy {
   int l_max;                                 /* 2 <= l <= l + dl <= l_max */

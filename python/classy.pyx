@@ -499,12 +499,14 @@ cdef class Class:
         <a_lm a*_l'm'> = sum_L A^L0_ll' (-1)^m' C^L0_{l m l' -m'}; A^00_ll = (-1)^l sqrt(2l+1) C_l;
         dimensionless like raw_cl). A dict: 'ell' (numpy arange(lmax + 1)), and for each pair computed
         among tt, ee, pp, te, et, tp, pt, ep, pe (X at l, Y at l + dl; p the lensing potential) a dict
-        keyed by (L, dl), L = 0, 2, 4, dl = 0, 2, 4 <= L, of numpy arrays indexed by l (0 where l < 2 or
+        keyed by (L, dl), L = 0, 2, 4, 6, dl = 0, 2, 4 <= L, of numpy arrays indexed by l (0 where l < 2 or
         l + dl > lmax). Runs with a vector field (or cl_modulation_g_star) and C_l; README and
         include/cl_anisotropy.h give the formulas."""
         self._check()
         if not self.c.cla.active:
             raise CosmoSevereError("cl_anisotropy: computed only in C_l runs with a vector field (or cl_modulation_g_star)")
+        if not self.c.cla.couplings:
+            raise CosmoSevereError("cl_anisotropy: this run was asked for without them (cl_anisotropy = no)")
         cdef const C.cl_anisotropy *an = &self.c.cla.an
         cdef int top = self._cl_lmax(lmax, an.l_max, nofail, "cl_anisotropy")
         cdef int p, iL, d, l
@@ -514,8 +516,8 @@ cdef class Class:
             if not an.has[p]:
                 continue
             pair = {}
-            for iL in range(3):
-                for d in range(iL + 1):
+            for iL in range(4):
+                for d in range(min(iL, 2) + 1):
                     a = np.zeros(top + 1)
                     for l in range(2, top - 2 * d + 1):
                         a[l] = an.A[p][d][iL][l]

@@ -151,11 +151,12 @@ cdef extern from "cl_anisotropy.h":
     struct cl_anisotropy:
         int l_max
         int has[9]
-        double *A[9][3][3]
+        double *A[9][3][4]
 
 cdef extern from "cl_angles.h":
     struct cl_angles:
         int active
+        int couplings
         cl_anisotropy an
         harmonic hr[64]
         lensing le[64]

@@ -11,8 +11,10 @@
 
 int cl_angles_read(struct cl_angles *ca, struct ini *ini, int n_vf, int output, vf_err *err) {
   memset(ca, 0, sizeof *ca);
-  ca->n_nodes = 3;
   char where[256];
+  ca->couplings = 1;
+  VF_TRY(err, ini_get_bool(ini, "cl_anisotropy", &ca->couplings, NULL, err));
+  ca->n_nodes = ca->couplings ? 4 : 3; /* the couplings' L = 6 needs 4 (cl_anisotropy.h) */
   VF_TRY(err, ini_get_int(ini, "cl_isotropic_nodes", &ca->n_nodes, NULL, err));
   VF_CHECK(err, ca->n_nodes >= 1 && ca->n_nodes <= CL_ANGLES_MAX_NODES, "%s: %d must be in [1, %d]",
            ini_where(ini, "cl_isotropic_nodes", where, sizeof where), ca->n_nodes, CL_ANGLES_MAX_NODES);
@@ -87,9 +89,10 @@ static int add_node(struct cl_angles *ca, int i, const struct background *ba, co
     harmonic_free(hr_node);
     free_couplings(I);
     VF_TRY(err, spectra_at_angle(ba, th, pn, ca->field ? i : 0, pm, tr_settings, hr_settings, co, 1., hr_node, NULL,
-                                 I, err));
+                                 ca->couplings ? I : NULL, err));
   }
   const double modulation = 1. + ca->g_star * ca->mu[i] * ca->mu[i];
+  if (!ca->couplings) return accumulate(iso, hr_node, ca->w[i] * modulation, i == 0, err);
   if (i == 0) {
     int has[HC_N];
     for (int p = 0; p < HC_N; p++) has[p] = I[p][0] != NULL;
@@ -141,7 +144,7 @@ int cl_angles_compute(struct cl_angles *ca, const struct background *ba, const s
   harmonic_free(&hr_node);
   free_couplings(I);
   VF_TRY(err, status);
-  cl_anisotropy_finish(&ca->an);
+  if (ca->couplings) cl_anisotropy_finish(&ca->an);
   if (co->lensing) VF_TRY(err, cl_lens(co, iso, pt->l_max_cl, iso_le, err));
   return VF_OK;
 }
@@ -153,7 +156,7 @@ int cl_angles_write(const struct cl_angles *ca, const struct cl_options *co, dou
     snprintf(suffix, sizeof suffix, "_g%d", ia);
     VF_TRY(err, cl_write(co, &ca->hr[ia], &ca->le[ia], T_cmb, root, suffix, headers, verbose, err));
   }
-  return cl_anisotropy_write(&ca->an, root, headers, verbose, err);
+  return ca->couplings ? cl_anisotropy_write(&ca->an, root, headers, verbose, err) : VF_OK;
 }
 
 void cl_angles_free(struct cl_angles *ca) {

@@ -11,7 +11,12 @@
 
 static double legendre(int L, double mu) {
   double x2 = mu * mu;
-  return L == 0 ? 1. : L == 2 ? 0.5 * (3. * x2 - 1.) : (35. * x2 * x2 - 30. * x2 + 3.) / 8.;
+  switch (L) {
+  case 0: return 1.;
+  case 2: return 0.5 * (3. * x2 - 1.);
+  case 4: return (35. * x2 * x2 - 30. * x2 + 3.) / 8.;
+  default: return (((231. * x2 - 315.) * x2 + 105.) * x2 - 5.) / 16.;
+  }
 }
 
 int cl_anisotropy_init(struct cl_anisotropy *an, int l_max, const int has[HC_N], vf_err *err) {
@@ -77,7 +82,7 @@ int cl_anisotropy_write(const struct cl_anisotropy *an, const char *root, int he
     int col = 2;
     for (int p = 0; p < HC_N; p++)
       for (int iL = 0; an->has[p] && iL < CLA_N_L; iL++)
-        for (int d = 0; d <= iL; d++) {
+        for (int d = 0; d <= iL && d < HC_N_DL; d++) {
           char title[48];
           snprintf(title, sizeof title, "%d:%s_L%d_dl%d", col++, harmonic_coupling_name[p], 2 * iL, 2 * d);
           fprintf(f, "%-25s", title);
@@ -88,7 +93,7 @@ int cl_anisotropy_write(const struct cl_anisotropy *an, const char *root, int he
     fprintf(f, "%5d", l);
     for (int p = 0; p < HC_N; p++)
       for (int iL = 0; an->has[p] && iL < CLA_N_L; iL++)
-        for (int d = 0; d <= iL; d++) fprintf(f, "%25.12e", an->A[p][d][iL][l]);
+        for (int d = 0; d <= iL && d < HC_N_DL; d++) fprintf(f, "%25.12e", an->A[p][d][iL][l]);
     fprintf(f, " \n");
   }
   VF_TRY(err, outfile_finish(&out, ferror(f) ? VF_ERR : VF_OK, err));

@@ -308,7 +308,7 @@ static void test_convergence(const struct cosmology *lcdm) {
 /* The CMB of a vector field (1e-24 eV): the spectra at gamma_k = 0 and pi/2 (every mode at that
  * angle) against class.VFDM at theta_Ak = 0 and pi/2 (cl_permille.pre; the same ranges and reasons
  * as for class.SFDM); the isotropic part int_0^1 dmu C_l(mu) between them, and it and the
- * couplings converged in the nodes (4 against the default 3) to 0.01 %. */
+ * couplings converged in the nodes (5 against the default 4) to 0.01 %. */
 static void test_vfdm(void) {
   static const char *const g_name[2] = {"g0", "g2"};
   struct cosmology c, c2;
@@ -335,7 +335,7 @@ static void test_vfdm(void) {
   printf("  isotropic phiphi at l = 2500: %.5e, between gamma_k = 0 (%.5e) and pi/2 (%.5e)\n", c.hr.cl[CL_PP][2500],
          c.cla.hr[0].cl[CL_PP][2500], c.cla.hr[1].cl[CL_PP][2500]);
   CHECK(between, "the isotropic phiphi is not between the spectra at gamma_k = 0 and pi/2");
-  if (run("Omega_cdm = 0.000001\nOmega_vf = 0.264470\nm_vf = 1e-24\ncl_isotropic_nodes = 4\n" CL_RUN, &c2)) {
+  if (run("Omega_cdm = 0.000001\nOmega_vf = 0.264470\nm_vf = 1e-24\ncl_isotropic_nodes = 5\n" CL_RUN, &c2)) {
     double worst = 0, worst_c = 0, worst_norm = 0;
     int l_at = 0;
     for (int l = 2; l <= L_TOP; l++)
@@ -343,11 +343,11 @@ static void test_vfdm(void) {
         int col = s == 0 ? CL_TT : s == 1 ? CL_EE : CL_PP;
         worst = fmax(worst, fabs(c2.hr.cl[col][l] / c.hr.cl[col][l] - 1));
       }
-    /* the coefficients of L = 2, 4 against sqrt(C_l C_l') (the scale of the covariance they enter),
+    /* the coefficients of L = 2, 4, 6 against sqrt(C_l C_l') (the scale of the covariance they enter),
      * and phi phi's L = 2 (the largest, ~1 % of C_l) against themselves. TT's and EE's L = 2 (~5e-4,
-     * 3e-3 of C_l) move by ~5e-4 of themselves between any two node counts (3, 4, 6): each node's
+     * 3e-3 of C_l) move by ~5e-4 of themselves between any two node counts (3, 4, 6, 8): each node's
      * modes carry their solver's ~3e-7 of C_l, which no node count removes. */
-    const struct cl_anisotropy *a3 = &c.cla.an, *a4 = &c2.cla.an;
+    const struct cl_anisotropy *a3 = &c.cla.an, *a4 = &c2.cla.an; /* the default 4 nodes, and 5 */
     static const int auto_of[HC_N] = {[HC_TT] = CL_TT, [HC_EE] = CL_EE, [HC_PP] = CL_PP};
     const int pairs[3] = {HC_TT, HC_EE, HC_PP};
     for (int ip = 0; ip < 3; ip++)
@@ -365,7 +365,7 @@ static void test_vfdm(void) {
             }
           }
         }
-    printf("  isotropic part, 4 nodes against 3: max %.2e (TT, EE, phiphi); couplings L = 2, 4 (TT, EE, phiphi): "
+    printf("  isotropic part, 5 nodes against 4: max %.2e (TT, EE, phiphi); couplings L = 2, 4, 6 (TT, EE, phiphi): "
            "max %.2e of sqrt(C_l C_l'); phiphi L = 2: %.2e of themselves (l = %d)\n", worst, worst_norm, worst_c, l_at);
     CHECK(worst <= 1e-4, "isotropic part not converged in its nodes: %.3g", worst);
     CHECK(worst_norm <= 1e-4, "couplings not converged in the nodes: %.3g of sqrt(C_l C_l')", worst_norm);
@@ -381,7 +381,7 @@ static void test_vfdm(void) {
  *   <l m|mu^2|l m> = (2l(l+1) - 2m^2 - 1)/((2l-1)(2l+3)),
  *   <l m|mu^2|l+2 m> = sqrt(((l+1)^2 - m^2)((l+2)^2 - m^2)/((2l+1)(2l+3)^2(2l+5))),
  * with C_l from a run without the modulation and I_l,l+2 = 4 pi int dk/k P_R Delta_l Delta_l+2 from a
- * run with g* = 1e-12 (c_0 at dl = 2). Every m, 2 <= l <= 1000, TT; and the L = 4 coefficients vanish. */
+ * run with g* = 1e-12 (c_0 at dl = 2). Every m, 2 <= l <= 1000, TT; and the L = 4, 6 coefficients vanish. */
 static void test_modulation(void) {
 #define MOD_RUN LCDM "output = tCl\nl_max_scalars = 1002\n"
   struct cosmology iso, tiny, mod;
@@ -410,12 +410,13 @@ static void test_modulation(void) {
         }
       }
       for (int d = 0; d < HC_N_DL; d++)
-        worst_l4 = fmax(worst_l4, fabs(an->c[HC_TT][d][2][l]) / sqrt(c_l * iso.hr.cl[CL_TT][l + 2 * d]));
+        for (int iL = 2; iL < CLA_N_L; iL++)
+          worst_l4 = fmax(worst_l4, fabs(an->c[HC_TT][d][iL][l]) / sqrt(c_l * iso.hr.cl[CL_TT][l + 2 * d]));
     }
     printf("modulation g* = %g against Ackerman, Carroll & Wise, TT, 2 <= l <= 1000, every m: max rel. %.2e (l = %d); "
-           "|c_4| / sqrt(C C') <= %.1e\n", g_star, worst, l_at, worst_l4);
+           "|c_4|, |c_6| / sqrt(C C') <= %.1e\n", g_star, worst, l_at, worst_l4);
     CHECK(worst <= 1e-4, "modulation against the closed forms: %.3g at l = %d", worst, l_at);
-    CHECK(worst_l4 <= 1e-12, "a mu^2 modulation has no L = 4 part: %.3g", worst_l4);
+    CHECK(worst_l4 <= 1e-12, "a mu^2 modulation has no L = 4, 6 part: %.3g", worst_l4);
     chain_free(&mod);
   }
   chain_free(&tiny);

@@ -14,7 +14,7 @@ import numpy as np
 from common import PI, lcdm, mass_label, plt, read, run, save, vfdm
 
 MASSES = [1e-22, 1e-23, 1e-24, 1e-25, 1e-26]
-CL = {"output": "tCl, pCl, lCl", "lensing": "yes", "l_max_scalars": 2500}
+CL = {"output": "tCl, lCl", "lensing": "yes", "l_max_scalars": 2500, "cl_anisotropy": "no"}  # fig11 has those
 L_MAX = 2500
 LINTHRESH = 0.01  # [%]: the y axes are linear within +-0.01 %, logarithmic beyond
 

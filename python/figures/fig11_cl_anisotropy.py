@@ -36,7 +36,7 @@ if not hasattr(Class, "cl_anisotropy"):
 
 MASSES = [1e-22, 1e-23, 1e-24, 1e-25, 1e-26]
 L_MAX = 2500
-CL = {"output": "tCl, pCl, lCl", "lensing": "yes", "l_max_scalars": L_MAX}
+CL = {"output": "tCl, lCl", "l_max_scalars": L_MAX}  # unlensed: the couplings are
 PAIRS = ["tt", "pp"]
 ROWS = [(2, 0), (2, 2), (4, 0), (4, 2), (4, 4)]
 PAIR_LABEL = {"tt": "TT", "pp": r"\phi\phi"}

@@ -88,7 +88,7 @@ def test_cl_anisotropy(class_bin, tmp_path):
     an, iso = c.cl_anisotropy(), c.raw_cl()
     ell = an["ell"]
     assert set(an) == {"ell", "tt", "pp", "tp", "pt"}
-    assert set(an["tt"]) == {(0, 0), (2, 0), (2, 2), (4, 0), (4, 2), (4, 4)}
+    assert set(an["tt"]) == {(0, 0), (2, 0), (2, 2), (4, 0), (4, 2), (4, 4), (6, 0), (6, 2), (6, 4)}
     sign = np.where(ell % 2 == 0, 1.0, -1.0)
     assert np.allclose(an["tt"][(0, 0)][2:], (sign * np.sqrt(2 * ell + 1) * iso["tt"])[2:], rtol=1e-12, atol=0)
     assert np.all(an["pp"][(2, 2)][199:] == 0) and an["pp"][(2, 2)][198] != 0
@@ -100,7 +100,7 @@ def test_cl_anisotropy(class_bin, tmp_path):
     assert np.array_equal(f[:, 0], ell[2:])
     col = 1
     for pair in ("tt", "pp", "tp", "pt"):
-        for key in ((0, 0), (2, 0), (2, 2), (4, 0), (4, 2), (4, 4)):
+        for key in ((0, 0), (2, 0), (2, 2), (4, 0), (4, 2), (4, 4), (6, 0), (6, 2), (6, 4)):
             assert np.allclose(f[:, col], an[pair][key][2:], rtol=1e-10, atol=1e-300), (pair, key)
             col += 1
     c.struct_cleanup()
