@@ -49,9 +49,9 @@ struct pt_precision {
   double cmb_k_per_decade;                  /* modes per decade at small k ... */
   double cmb_k_step_rs;                     /* ... until the linear step dk = this 2 pi / r_s(z_star) */
   double cmb_k_max_tau0_over_l_max;         /* temperature and polarisation: k up to this l / tau_0, */
-  double cmb_k_l_margin;                    /* l the sources' l_max, at least l_max_scalars + this: C_l at l
-                                               takes q well beyond l / tau_0, into the damping tail
-                                               (explanatory.ini: what 0, 1000 and 2000 leave) */
+  double cmb_k_l_margin;                    /* l the sources' l_max, at least l_max_scalars + this and */
+  double cmb_k_l_floor;                     /* this: C_l at l takes q well beyond l / tau_0, into the
+                                               damping tail (explanatory.ini: what they leave) */
   double cmb_k_max_lensing_over_l_max;      /* lensing potential: k (1/Mpc) up to this l_max / 1000 Mpc */
   double cmb_k_per_decade_lensing;          /* log step between the two maxima */
   double cmb_kappa_start;                   /* sources from where the optical depth is this */
@@ -156,7 +156,7 @@ int perturbations_init(struct perturbations *pt, const struct background *ba,
                        const struct thermodynamics *th, vf_err *err);
 void perturbations_free(struct perturbations *pt);
 /* The reach in k (1/Mpc) of the temperature and polarisation modes: cmb_k_max_tau0_over_l_max
- * max(l_max_sources, l_max_scalars + cmb_k_l_margin) / tau_0 (tau_0 known after init). */
+ * max(l_max_sources, l_max_scalars + cmb_k_l_margin, cmb_k_l_floor) / tau_0 (tau_0 known after init). */
 double perturbations_k_max_tp(const struct perturbations *pt);
 
 /* Transfer quantity j of (angle ia, mode ik) at sample iz. */

@@ -52,6 +52,9 @@ struct transfer {
   double *delta;           /* [(type * n_l + il) * n_q + iq] (zero where not computed) */
   double tau_0, tau_star;
   int index_angle;         /* the angle of the modes whose sources were integrated */
+  struct bessel_table *bessel_cache; /* set by the caller (NULL after transfer_read): a table kept
+                              between calls, used when it was made for the same multipoles, step and
+                              cut and reaches far enough, else remade there; the caller frees it */
   int l_neighbours_top;    /* set by the caller (0 after transfer_read): l + 2 and l + 4 are sampled
                               too for the sampled l up to this one (the couplings of an anisotropic run) */
   /* temperature contributions (CLASS's key: tsw, eisw, lisw, dop, pol; all by default), the

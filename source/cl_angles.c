@@ -34,13 +34,15 @@ int cl_angles_read(struct cl_angles *ca, struct ini *ini, int n_vf, int output, 
 }
 
 /* transfer and harmonic stages at angle ia of pt into *hr, times the modulation factor (lensed
- * into *le when asked), and the couplings into I when I != NULL. */
+ * into *le when asked), and the couplings into I when I != NULL; bessel_cache (or NULL): the table
+ * of j_l kept from one call to the next (the nodes share their multipoles and q range). */
 static int spectra_at_angle(const struct background *ba, const struct thermodynamics *th,
                             const struct perturbations *pt, int ia, const struct primordial *pm,
                             const struct transfer *tr_settings, const struct harmonic *hr_settings,
                             const struct cl_options *co, double modulation, struct harmonic *hr, struct lensing *le,
-                            double *I[HC_N][HC_N_DL], vf_err *err) {
+                            double *I[HC_N][HC_N_DL], struct bessel_table *bessel_cache, vf_err *err) {
   struct transfer tr = *tr_settings;
+  tr.bessel_cache = bessel_cache;
   if (I != NULL) tr.l_neighbours_top = pt->l_max_cl;
   VF_TRY(err, transfer_init(&tr, ba, th, pt, ia, err));
   *hr = *hr_settings;
@@ -84,12 +86,12 @@ static void free_couplings(double *I[HC_N][HC_N_DL]) {
 static int add_node(struct cl_angles *ca, int i, const struct background *ba, const struct thermodynamics *th,
                     const struct perturbations *pn, const struct primordial *pm, const struct transfer *tr_settings,
                     const struct harmonic *hr_settings, const struct cl_options *co, struct harmonic *hr_node,
-                    double *I[HC_N][HC_N_DL], struct harmonic *iso, vf_err *err) {
+                    double *I[HC_N][HC_N_DL], struct bessel_table *bessel_cache, struct harmonic *iso, vf_err *err) {
   if (ca->field || i == 0) {
     harmonic_free(hr_node);
     free_couplings(I);
     VF_TRY(err, spectra_at_angle(ba, th, pn, ca->field ? i : 0, pm, tr_settings, hr_settings, co, 1., hr_node, NULL,
-                                 ca->couplings ? I : NULL, err));
+                                 ca->couplings ? I : NULL, bessel_cache, err));
   }
   const double modulation = 1. + ca->g_star * ca->mu[i] * ca->mu[i];
   if (!ca->couplings) return accumulate(iso, hr_node, ca->w[i] * modulation, i == 0, err);
@@ -111,7 +113,7 @@ int cl_angles_compute(struct cl_angles *ca, const struct background *ba, const s
   for (int ia = 0; ia < pt->n_angles; ia++) {
     double mu = cos(pt->gamma_k[ia]);
     VF_TRY(err, spectra_at_angle(ba, th, pt, ia, pm, tr_settings, hr_settings, co, 1. + ca->g_star * mu * mu,
-                                 &ca->hr[ia], &ca->le[ia], NULL, err));
+                                 &ca->hr[ia], &ca->le[ia], NULL, NULL, err));
   }
   /* the nodes: the positive half of the rule of order 2 n on (-1, 1); its weights integrate over (0, 1) */
   double x[2 * CL_ANGLES_MAX_NODES], w[2 * CL_ANGLES_MAX_NODES];
@@ -137,10 +139,13 @@ int cl_angles_compute(struct cl_angles *ca, const struct background *ba, const s
   }
   struct harmonic hr_node;
   memset(&hr_node, 0, sizeof hr_node);
+  struct bessel_table bessel_cache;
+  memset(&bessel_cache, 0, sizeof bessel_cache);
   double *I[HC_N][HC_N_DL] = {{NULL}};
   int status = VF_OK;
   for (int i = 0; i < ca->n_nodes && status == VF_OK; i++)
-    status = add_node(ca, i, ba, th, pn, pm, tr_settings, hr_settings, co, &hr_node, I, iso, err);
+    status = add_node(ca, i, ba, th, pn, pm, tr_settings, hr_settings, co, &hr_node, I, &bessel_cache, iso, err);
+  bessel_table_free(&bessel_cache);
   harmonic_free(&hr_node);
   free_couplings(I);
   VF_TRY(err, status);

@@ -39,7 +39,8 @@ static void precision_defaults(struct pt_precision *pr) {
   pr->cmb_k_per_decade = 40;
   pr->cmb_k_step_rs = 0.05;
   pr->cmb_k_max_tau0_over_l_max = 1.5;
-  pr->cmb_k_l_margin = 2000;
+  pr->cmb_k_l_margin = 1000;
+  pr->cmb_k_l_floor = 3000;
   pr->cmb_k_max_lensing_over_l_max = 0.8;
   pr->cmb_k_per_decade_lensing = 15;
   pr->cmb_kappa_start = 15;
@@ -91,6 +92,7 @@ static int read_precision(struct pt_precision *pr, struct ini *ini, vf_err *err)
       {"cmb_k_step_rs", &pr->cmb_k_step_rs},
       {"cmb_k_max_tau0_over_l_max", &pr->cmb_k_max_tau0_over_l_max},
       {"cmb_k_l_margin", &pr->cmb_k_l_margin},
+      {"cmb_k_l_floor", &pr->cmb_k_l_floor},
       {"cmb_k_max_lensing_over_l_max", &pr->cmb_k_max_lensing_over_l_max},
       {"cmb_k_per_decade_lensing", &pr->cmb_k_per_decade_lensing},
       {"cmb_kappa_start", &pr->cmb_kappa_start},
@@ -779,6 +781,6 @@ void perturbations_free(struct perturbations *pt) {
 
 double perturbations_k_max_tp(const struct perturbations *pt) {
   int l_src = pt->l_max_sources > 0 ? pt->l_max_sources : pt->l_max_cl;
-  double l_reach = fmax(l_src, pt->l_max_cl + pt->pr.cmb_k_l_margin);
+  double l_reach = fmax(fmax(l_src, pt->l_max_cl + pt->pr.cmb_k_l_margin), pt->pr.cmb_k_l_floor);
   return pt->pr.cmb_k_max_tau0_over_l_max * l_reach / pt->tau_0;
 }

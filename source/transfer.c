@@ -126,7 +126,8 @@ struct los {
   const double *d2k;      /* their splines in k */
   const double *exp_m_kappa;
   int i_star;             /* first source time after tau_star */
-  struct bessel_table bt;
+  struct bessel_table own_bt; /* unless the caller's cache serves */
+  const struct bessel_table *bt;
 };
 
 #define TR_Q_BLOCK 16 /* q values sharing a pass over the multipoles */
@@ -173,7 +174,7 @@ static int coefficients(const struct transfer *tr, const struct los_work *w, dou
 static void los_block(const struct transfer *tr, const struct los *ls, const struct los_work *w, int iq0, int n_b) {
   for (int il = 0; il < tr->n_l; il++) {
     const int l = tr->l[il];
-    const double x_min = bessel_table_x_min(&ls->bt, il), ll1 = l * (l + 1.);
+    const double x_min = bessel_table_x_min(ls->bt, il), ll1 = l * (l + 1.);
     const double e_norm = sqrt((l + 2.) * (l + 1.) * l * (l - 1.)) * 3. / 16.;
     for (int b = 0; b < n_b; b++) {
       const double *coef = w->coef + (size_t)b * w->coef_cap * COEF_N;
@@ -181,7 +182,7 @@ static void los_block(const struct transfer *tr, const struct los *ls, const str
       for (int i = 0; i < w->n_coef[b]; i++) {
         const double *c = coef + (size_t)i * COEF_N;
         if (c[COEF_X] < x_min) break; /* x decreases along the nodes */
-        double dj, j = bessel_table_j_and_dj(&ls->bt, il, c[COEF_X], &dj);
+        double dj, j = bessel_table_j_and_dj(ls->bt, il, c[COEF_X], &dj);
         sum_t += j * (c[COEF_J] + ll1 * c[COEF_J_LL]) + dj * c[COEF_DJ];
         sum_e += j * c[COEF_E];
       }
@@ -211,7 +212,7 @@ static void los_lensing(const struct transfer *tr, const struct los *ls, const s
     double kernel = -h * pp * (chi_star - chi) / (chi_star * chi);
     double x = q * chi;
     for (int il = 0; il < n_l; il++)
-      tr->delta[((size_t)TR_PHI * tr->n_l + il) * tr->n_q + iq] += kernel * bessel_table_j(&ls->bt, il, x);
+      tr->delta[((size_t)TR_PHI * tr->n_l + il) * tr->n_q + iq] += kernel * bessel_table_j(ls->bt, il, x);
   }
 }
 
@@ -358,6 +359,14 @@ static int compute_all_q(struct transfer *tr, struct los *ls, vf_err *err) {
   return status;
 }
 
+/* A table built for these multipoles, step and cut, reaching x_max (a cache from an earlier call). */
+static int table_serves(const struct bessel_table *bt, const struct transfer *tr, double x_max) {
+  if (bt->n_l != tr->n_l || bt->l == NULL || bt->x_max < x_max || bt->dx != tr->pr.bessel_x_step ||
+      bt->j_cut != tr->pr.bessel_j_cut)
+    return 0;
+  return memcmp(bt->l, tr->l, (size_t)tr->n_l * sizeof *tr->l) == 0;
+}
+
 static int transfer_compute(struct transfer *tr, const struct background *ba, const struct thermodynamics *th,
                             const struct perturbations *pt, struct los *ls, double **scratch, vf_err *err) {
   tr->has[TR_T] = (pt->output & PT_OUT_TCL) != 0;
@@ -405,8 +414,13 @@ static int transfer_compute(struct transfer *tr, const struct background *ba, co
   ls->sources = sources;
   ls->d2k = d2k;
   ls->exp_m_kappa = pt->src_exp_m_kappa;
-  VF_TRY(err, bessel_table_init(&ls->bt, tr->l, tr->n_l, q_max * tr->tau_0 * 1.001 + 1., tr->pr.bessel_x_step,
-                                tr->pr.bessel_j_cut, err));
+  const double x_max = q_max * tr->tau_0 * 1.001 + 1.;
+  struct bessel_table *bt = tr->bessel_cache != NULL ? tr->bessel_cache : &ls->own_bt;
+  if (!table_serves(bt, tr, x_max)) {
+    bessel_table_free(bt);
+    VF_TRY(err, bessel_table_init(bt, tr->l, tr->n_l, x_max, tr->pr.bessel_x_step, tr->pr.bessel_j_cut, err));
+  }
+  ls->bt = bt;
   VF_TRY(err, compute_all_q(tr, ls, err));
   if (tr->verbose >= 1)
     printf("transfer: %d multipoles to l = %d, %d q values to %g 1/Mpc, %d source times\n", tr->n_l, tr->l_max,
@@ -421,7 +435,7 @@ int transfer_init(struct transfer *tr, const struct background *ba, const struct
   memset(&ls, 0, sizeof ls);
   double *scratch[1] = {NULL};
   int status = transfer_compute(tr, ba, th, pt, &ls, scratch, err);
-  bessel_table_free(&ls.bt);
+  bessel_table_free(&ls.own_bt);
   free(scratch[0]);
   if (status != VF_OK) {
     transfer_free(tr);
