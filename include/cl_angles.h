@@ -45,8 +45,8 @@ struct cl_angles {
 };
 
 /* Reads cl_isotropic_nodes, cl_anisotropy and cl_modulation_g_star; n_vf the vector fields, output the
- * PT_OUT_* bits. */
-int cl_angles_read(struct cl_angles *ca, struct ini *ini, int n_vf, int output, vf_err *err);
+ * PT_OUT_* bits, l_max_cl l_max_scalars. */
+int cl_angles_read(struct cl_angles *ca, struct ini *ini, int n_vf, int output, int l_max_cl, vf_err *err);
 /* Per-angle spectra from pt's angles, the isotropic ones into *iso (and *iso_le with lensing), from
  * modes at the nodes made from pt_input (the perturbation inputs as read). tr_settings and hr_settings
  * carry the transfer and harmonic stages' keys. */

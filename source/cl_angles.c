@@ -9,7 +9,7 @@
 
 #include "quad.h"
 
-int cl_angles_read(struct cl_angles *ca, struct ini *ini, int n_vf, int output, vf_err *err) {
+int cl_angles_read(struct cl_angles *ca, struct ini *ini, int n_vf, int output, int l_max_cl, vf_err *err) {
   memset(ca, 0, sizeof *ca);
   char where[256];
   ca->couplings = 1;
@@ -30,6 +30,9 @@ int cl_angles_read(struct cl_angles *ca, struct ini *ini, int n_vf, int output, 
   VF_CHECK(err, ca->g_star == 0 || n_vf == 0, "%s: a test of the couplings without a vector field: set Omega_vf = 0", where);
   ca->field = n_vf > 0;
   ca->active = (output & PT_OUT_CL) && (ca->field || ca->g_star != 0);
+  VF_CHECK(err, !ca->active || !ca->couplings || l_max_cl >= 6,
+           "%s: the couplings of l to l + 4 need l_max_scalars >= 6 (or cl_anisotropy = no)",
+           ini_where(ini, "l_max_scalars", where, sizeof where));
   return VF_OK;
 }
 

@@ -27,7 +27,7 @@ static int read_cmb(struct cosmology *c, struct ini *ini, vf_err *err) {
    * isotropic part and the couplings */
   int n_vf;
   vfdm_gamma_k(&c->ba, &n_vf);
-  VF_TRY(err, cl_angles_read(&c->cla, ini, n_vf, c->pt.output, err));
+  VF_TRY(err, cl_angles_read(&c->cla, ini, n_vf, c->pt.output, c->pt.l_max_cl, err));
   char where[256];
   VF_CHECK(err, !c->op.format_camb || (c->pt.output & (PT_OUT_MTK | PT_OUT_CL)),
            "%s: format = camb changes the layout of the mTk and C_l files only: add mTk, tCl, pCl or lCl to 'output'",

@@ -450,6 +450,29 @@ static void test_heavy_field(const struct cosmology *lcdm) {
   chain_free(&c);
 }
 
+/* The lensing potential's couplings beyond l_switch_limber come from Limber's approximation at
+ * k = sqrt((l + 1/2)(l' + 1/2))/chi: against the full line of sight (l_switch_limber = 150) at
+ * 40 <= l <= 140, 1e-25 eV (couplings ~5 % of C_l), every L >= 2 and dl, relative to sqrt(C_l C_l'). */
+static void test_limber_couplings(void) {
+#define LC_RUN "Omega_cdm = 0.000001\nOmega_vf = 0.264470\nm_vf = 1e-25\noutput = tCl, lCl\nl_max_scalars = 200\n"
+  struct cosmology limber, los;
+  if (!run(LC_RUN, &limber)) return;
+  if (run(LC_RUN "l_switch_limber = 150\n", &los)) {
+    double worst = 0;
+    const double *pp = los.hr.cl[CL_PP];
+    for (int d = 0; d < HC_N_DL; d++)
+      for (int iL = d > 1 ? d : 1; iL < CLA_N_L; iL++) /* L >= 2: the isotropic C_l is test_limber's */
+        for (int l = 40; l <= 140; l++)
+          worst = fmax(worst, fabs(limber.cla.an.c[HC_PP][d][iL][l] - los.cla.an.c[HC_PP][d][iL][l]) /
+                                  sqrt(pp[l] * pp[l + 2 * d]));
+    printf("phi phi couplings: Limber against the full line of sight, 40 <= l <= 140, 1e-25 eV: max %.2e of "
+           "sqrt(C_l C_l')\n", worst);
+    CHECK(worst <= 1e-4, "Limber's phi phi couplings: %.3g of sqrt(C_l C_l')", worst);
+    chain_free(&los);
+  }
+  chain_free(&limber);
+}
+
 int main(void) {
   struct cosmology lcdm;
   if (run(LCDM CL_RUN, &lcdm)) {
@@ -463,5 +486,6 @@ int main(void) {
   test_sachs_wolfe();
   test_vfdm();
   test_modulation();
+  test_limber_couplings();
   TEST_END();
 }
