@@ -409,7 +409,7 @@ static void test_modulation(void) {
           l_at = l;
         }
       }
-      for (int d = 0; d < HC_N_DL; d++)
+      for (int d = 0; d < HC_N_DL && l + 2 * d <= iso.hr.l_max; d++)
         for (int iL = 2; iL < CLA_N_L; iL++)
           worst_l4 = fmax(worst_l4, fabs(an->c[HC_TT][d][iL][l]) / sqrt(c_l * iso.hr.cl[CL_TT][l + 2 * d]));
     }
