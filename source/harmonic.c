@@ -148,14 +148,20 @@ static int limber_cl(const struct limber *lb, const struct primordial *pm, doubl
   return VF_OK;
 }
 
-/* l(l+1) C_l at the sampled multipoles l_s[0..n-1] splined to every l = 2 .. l_top into cl (C_l). */
-static int spline_to_every_l(const double *l_s, const double *v, int n, int l_top, double *d2, double *cl, vf_err *err) {
-  VF_TRY(err, spline_init1(l_s, v, n, SPLINE_NOT_A_KNOT, d2, err));
+/* (l + s)(l + s + 1) C_l at the sampled multipoles l_s[0..n-1] splined to every l = 2 .. l_top into cl
+ * (C_l); s = dl/2 for the couplings of l to l + dl. One sample (l_s[0] = l_top) is taken as it is. */
+static int spline_to_every_l(const double *l_s, const double *v, int n, int l_top, double s, double *d2, double *cl,
+                             vf_err *err) {
+  if (n == 1) {
+    cl[l_top] = v[0] / ((l_top + s) * (l_top + s + 1.));
+    return VF_OK;
+  }
+  VF_TRY(err, spline_init1(l_s, v, n, n >= 4 ? SPLINE_NOT_A_KNOT : SPLINE_NATURAL, d2, err));
   int hint = 0;
   for (int l = 2; l <= l_top; l++) {
     double y;
     VF_TRY(err, spline_eval1(l_s, v, d2, n, (double)l, &y, &hint, err));
-    cl[l] = y / (l * (l + 1.));
+    cl[l] = y / ((l + s) * (l + s + 1.));
   }
   return VF_OK;
 }
@@ -205,8 +211,8 @@ static int harmonic_compute(struct harmonic *hr, const struct background *ba, co
   for (int c = 0; c < CL_N; c++) {
     if (!hr->has[c]) continue;
     int n = c == CL_PP ? j : n_kept;
-    VF_TRY(err, spline_to_every_l(l_real, sampled + (size_t)c * n_ext, n, c == CL_PP ? hr->l_max_pp : hr->l_max, d2,
-                                  hr->cl[c], err));
+    VF_TRY(err, spline_to_every_l(l_real, sampled + (size_t)c * n_ext, n, c == CL_PP ? hr->l_max_pp : hr->l_max, 0.,
+                                  d2, hr->cl[c], err));
   }
   return VF_OK;
 }
@@ -260,16 +266,9 @@ static int couplings_of_pair(const struct transfer *tr, const struct primordial 
     l_s[n] = l;
     v[n++] = l_m * (l_m + 1.) * value;
   }
-  VF_CHECK(err, n >= 2 && l_s[n - 1] == l_top - dl,
+  VF_CHECK(err, n >= 1 && l_s[n - 1] == l_top - dl,
            "harmonic_couplings: the transfer stage did not sample l + %d up to l = %d", dl, l_top);
-  VF_TRY(err, spline_init1(l_s, v, n, n >= 4 ? SPLINE_NOT_A_KNOT : SPLINE_NATURAL, d2, err));
-  int hint = 0;
-  for (int l = 2; l <= l_top - dl; l++) {
-    double value, l_m = l + 0.5 * dl;
-    VF_TRY(err, spline_eval1(l_s, v, d2, n, (double)l, &value, &hint, err));
-    I[l] = value / (l_m * (l_m + 1.));
-  }
-  return VF_OK;
+  return spline_to_every_l(l_s, v, n, l_top - dl, 0.5 * dl, d2, I, err);
 }
 
 static int couplings_compute(const struct harmonic *hr_settings, const struct background *ba,

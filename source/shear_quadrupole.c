@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "constants.h"
+#include "quad.h"
 #include "species.h"
 
 /* sigma_A of every species that has one, at bg */
@@ -21,10 +22,8 @@ int shear_quadrupole_init(struct shear_quadrupole *sq, const struct background *
   memset(sq, 0, sizeof *sq);
   for (int s = 0; s < ba->n_species; s++) sq->has |= ba->type[s]->metric_shear != NULL;
   if (!sq->has) return VF_OK;
-  static const double x4[4] = {-0.861136311594052575, -0.339981043584856265, 0.339981043584856265,
-                               0.861136311594052575};
-  static const double w4[4] = {0.347854845137453857, 0.652145154862546143, 0.652145154862546143,
-                               0.347854845137453857};
+  double x4[4], w4[4];
+  VF_TRY(err, quad_gauss_legendre(4, -1., 1., x4, w4, err));
   const double loga_star = -log1p(th->z_star);
   double sum = 0;
   for (int i = 0; i + 1 < ba->n; i++) {
