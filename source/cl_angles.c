@@ -13,9 +13,10 @@ int cl_angles_read(struct cl_angles *ca, struct ini *ini, int n_vf, int output, 
   memset(ca, 0, sizeof *ca);
   char where[256];
   ca->couplings = 1;
-  VF_TRY(err, ini_get_bool(ini, "cl_anisotropy", &ca->couplings, NULL, err));
+  int found_couplings, found_nodes;
+  VF_TRY(err, ini_get_bool(ini, "cl_anisotropy", &ca->couplings, &found_couplings, err));
   ca->n_nodes = ca->couplings ? 4 : 3; /* the couplings' L = 6 needs 4 (cl_anisotropy.h) */
-  VF_TRY(err, ini_get_int(ini, "cl_isotropic_nodes", &ca->n_nodes, NULL, err));
+  VF_TRY(err, ini_get_int(ini, "cl_isotropic_nodes", &ca->n_nodes, &found_nodes, err));
   VF_CHECK(err, ca->n_nodes >= 1 && ca->n_nodes <= CL_ANGLES_MAX_NODES, "%s: %d must be in [1, %d]",
            ini_where(ini, "cl_isotropic_nodes", where, sizeof where), ca->n_nodes, CL_ANGLES_MAX_NODES);
   VF_TRY(err, ini_get_double(ini, "cl_modulation_g_star", &ca->g_star, NULL, err));
@@ -30,6 +31,10 @@ int cl_angles_read(struct cl_angles *ca, struct ini *ini, int n_vf, int output, 
   VF_CHECK(err, ca->g_star == 0 || n_vf == 0, "%s: a test of the couplings without a vector field: set Omega_vf = 0", where);
   ca->field = n_vf > 0;
   ca->active = (output & PT_OUT_CL) && (ca->field || ca->g_star != 0);
+  for (int i = 0; !ca->active && i < 2; i++)
+    if (i == 0 ? found_couplings : found_nodes)
+      ini_note(ini, "%s has no effect here (it serves C_l runs with a vector field or cl_modulation_g_star)",
+               ini_where(ini, i == 0 ? "cl_anisotropy" : "cl_isotropic_nodes", where, sizeof where));
   VF_CHECK(err, !ca->active || !ca->couplings || l_max_cl >= 6,
            "%s: the couplings of l to l + 4 need l_max_scalars >= 6 (or cl_anisotropy = no)",
            ini_where(ini, "l_max_scalars", where, sizeof where));
