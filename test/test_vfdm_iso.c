@@ -1,15 +1,16 @@
 /* Issue 24, item 1: VFDM isocurvature initial conditions (ic = ad, vfi; ic = vfi; include/species/vfdm_iso.h).
- *   1. The mode's superhorizon evolution against its analytic form: a pure vfi run (1e-26 eV, gamma_k = 0,
- *      k = 0.0596/Mpc) has delta_L1 = S (a/a_osc)(1 + p/6), p = kappa theta (the share f of matter enters at
- *      O(f p) only: Z' = Z - beta X with X = -(2/3) p a on the mode), from two starts (k/aH = 0.05, 0.005).
+ *   1. The mode's superhorizon evolution against its analytic form: a pure vfi run's unit mode (the history holds it;
+ *      1e-26 eV, gamma_k = 0, k = 0.0596/Mpc) has delta_L1 = (a/a_osc)(1 + p/6), p = kappa theta (the share f of
+ *      matter enters at O(f p) only: Z' = Z - beta X with X = -(2/3) p a on the mode), from two starts (k/aH = 0.05,
+ *      0.005).
  *   2. A pure isocurvature run's unlensed C_l (TT, EE, phiphi; per angle and isotropic) and P(k) scale as f_vfi^2
- *      (the lensed ones do not: lensing is quartic). The issue's 1e-6 is NOT met at default precision: 1e-24 eV,
- *      f_vfi = 3 against 1, C_l 4.5e-5, P 1.4e-4 (at 1e-26 eV, mPk only: 6e-13); C_l 1.23e-4, P 7.8e-5 once
- *      tol_thermo_integration became 1e-7 (the recombination history moved by ~1e-6: the scatter is the
- *      integration's, whose error control is not exactly scale invariant; P 4e-6 at
- *      tol_perturbations_integration = 1e-8); regression bounds 2e-4 and 3e-4.
+ *      (the lensed ones do not: lensing is quartic), f_vfi = 3 against 1 at 1e-24 eV, to rounding (1e-12): this
+ *      checks only the plumbing of the amplitude, since each mode is integrated with unit amplitude and weighted
+ *      afterwards (pt_mode_solve; before that the integrator's error control, not exactly scale invariant, made it
+ *      1.2e-4). The physics is item 3's and item 1's.
  *   3. Superposition: P[ad + vfi] + P[ad - vfi] = 2 (P[ad] + P[vfi]) (the spectra are quadratic in the mode
- *      amplitudes; this checks that the modes' solutions add, the metric starting at zero in the pure one).
+ *      amplitudes; with unit modes this checks that a joint run's modes are the single runs', the metric starting
+ *      at zero in the pure one, to the spectra's interpolation).
  *   4. Zero amplitude (f_vfi = 0, ic = ad, vfi) is the adiabatic run.
  *   5. Errors: c_ad_vfi missing or |c_ad_vfi| < 1 with ic = ad, vfi; vfi without a vector field.
  *   6. Issue 24, item 2: d ln P / d ln a_* of one run (vf_dpk_dlna_star, epoch_derivative.h) against the two-run
@@ -85,7 +86,7 @@ static void superhorizon(void) {
         return;
       }
       double kappa = K_MODE * K_MODE / (2. * m * a * pt.conf_H), theta = pt.var[ba->var_offset[is]], p = kappa * theta;
-      double analytic = 2. * a / a_osc * (1. + p / 6.), got = column_at(&r[0], "delta1L_vf", a);
+      double analytic = a / a_osc * (1. + p / 6.), got = column_at(&r[0], "delta1L_vf", a);
       double kt = K_MODE * pt.tau, e = fabs(got / analytic - 1) / (kt * kt * kt * kt), e2 = fabs(column_at(&r[1], "delta1L_vf", a) / got - 1);
       printf("a = %.2e, k tau = %.3f: delta_L1 / [S (a/a_osc)(1 + p/6)] - 1 = %+.2e = %.2f (k tau)^4; start 0.005 against "
              "0.05: %.1e\n", a, kt, got / analytic - 1, e, e2);
@@ -129,7 +130,7 @@ static void scaling(void) {
     }
     printf("pure vfi, f_vfi = 3 against 1, 1e-24 eV: C_l / 9 - 1 (TT, EE, phiphi, per angle and isotropic, l <= 600) %.1e, "
            "P %.1e\n", worst, pk);
-    CHECK(worst <= 2e-4 && pk <= 3e-4, "amplitude squared: C_l %.3g, P %.3g", worst, pk);
+    CHECK(worst <= 1e-12 && pk <= 1e-12, "amplitude squared: C_l %.3g, P %.3g", worst, pk);
   }
   chain_free(&r[0]);
   chain_free(&r[1]);

@@ -145,10 +145,12 @@ struct species_pt {
   /* -- isocurvature initial modes (ic = ad, <iso_name>, perturbations.c); NULL: none -- */
   /* The name of the species' own initial mode in the `ic` list (CLASS's spirit: cdi, ...), e.g. "vfi". */
   const char *iso_name;
-  /* Adds that mode at m->tau to the species' variables y, per unit R of the primordial spectrum: its
-   * amplitude S(k)/R(k) from the species' own keys, times its correlation with R when with_adiabatic (y
-   * then holds the adiabatic state; else zeros, and the other species and the metric start at zero). */
-  int (*iso_initial)(const struct pt_mode *m, int is, int with_adiabatic, double *y, vf_err *err);
+  /* Sets that mode at m->tau in the species' variables y (zeros; the other species and the metric start at zero)
+   * with unit amplitude: the stage integrates it alone and weights its transfers by iso_weight (CLASS's way). */
+  int (*iso_initial)(const struct pt_mode *m, int is, double *y, vf_err *err);
+  /* That weight at mode k (1/Mpc): the mode's amplitude per unit R of the primordial spectrum, from the species'
+   * own keys, times its correlation with R when with_adiabatic. */
+  double (*iso_weight)(const struct background *ba, int is, double k, int with_adiabatic);
 
   /* For d P / d ln a_* (epoch_derivative.h): replaces the species' adiabatic initial variables y (from ic) by
    * their derivative with respect to ln a_* (vf_frozen_mode_epoch); the species without it, and the metric,

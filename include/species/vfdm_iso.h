@@ -14,7 +14,8 @@
  *
  * The spectrum (CLASS's way, with R): S(k) = f_vfi (k/k_pivot)^(dn_vfi/2) R(k), i.e. P_S = f_vfi^2
  * (k/k_pivot)^dn_vfi P_R: dn_vfi is the tilt relative to R's (CLASS's n_cdi - n_s; the running is R's). With
- * ic = ad, vfi the two are fully correlated, c_ad_vfi = 1, or anticorrelated, -1: one initial state, ad + c S G.
+ * ic = ad, vfi the two are fully correlated, c_ad_vfi = 1, or anticorrelated, -1: ad + c S G. Each is integrated
+ * with unit amplitude (vfdm_iso_unit_state), the transfers weighted afterwards (vfdm_iso_weight; pt_mode_solve).
  * Partly or not correlated (|c_ad_vfi| < 1) needs a second run: P = P[ad + c vfi] + (1 - c^2) P[vfi] (every C_l
  * likewise, unlensed; lens the sum), an error here that says so. ic = vfi alone: the pure mode (c_ad_vfi
  * unused). */
@@ -35,9 +36,11 @@ struct vfdm_iso {
 /* The keys (ic, f_vfi, dn_vfi, c_ad_vfi, k_pivot); is_frw: the mode needs the Bianchi I attractor. */
 int vfdm_iso_read(struct ini *ini, struct vfdm_iso *iso, int is_frw, vf_err *err);
 
-/* The change of delta_L0, delta_L1 (the paper's variables) at the start of mode k (1/Mpc), scale factor a_over_aosc
- * = a / a_osc, for kappa, y, theta of the background: S G per unit R (times c_ad_vfi when with_ad). */
-void vfdm_iso_state(const struct vfdm_iso *iso, int with_ad, double k, double a_over_aosc, double kappa, double y,
-                    double theta, double *d_L0, double *d_L1);
+/* S(k)/R(k) = f_vfi (k/k_pivot)^(dn_vfi/2), times c_ad_vfi when with_ad: the weight of the unit mode's transfers. */
+double vfdm_iso_weight(const struct vfdm_iso *iso, double k, int with_ad);
+
+/* delta_L0, delta_L1 (the paper's variables) of the unit mode (S = 1) at a_over_aosc = a / a_osc, for kappa, y,
+ * theta of the background. */
+void vfdm_iso_unit_state(double a_over_aosc, double kappa, double y, double theta, double *d_L0, double *d_L1);
 
 #endif

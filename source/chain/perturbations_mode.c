@@ -29,7 +29,16 @@ struct pt_mode_workspace {
   struct ode_driver *drv_ex;  /* explicit (dopri5), for the pieces that are not stiff */
   struct pt_history *hist;
   double last_row_tau;
+  int ic_mode;            /* the initial mode being integrated: 0 the adiabatic one, 1 + i the unit isocurvature
+                             mode pt->ic_iso[i] (pt_mode_solve) */
+  double *acc;            /* with isocurvature modes: the weighted sum of their samples and sources */
 };
+
+/* the doubles one mode writes: its samples (which = 0) or its line-of-sight sources (1) */
+static size_t mode_slice_size(const struct perturbations *pt, int which) {
+  return which == 0 ? (pt->samples != NULL ? (size_t)pt->n_z * pt->sl.n : 0)
+                    : (pt->sources != NULL ? (size_t)pt->n_tau_src * PT_N_SRC : 0);
+}
 
 int pt_workspace_alloc(const struct perturbations *pt, struct pt_mode_workspace **out, vf_err *err) {
   struct pt_mode_workspace *w;
@@ -44,6 +53,7 @@ int pt_workspace_alloc(const struct perturbations *pt, struct pt_mode_workspace 
   VF_ALLOC(err, w->ya, n);
   VF_ALLOC(err, w->atol, n);
   VF_ALLOC(err, w->y_out, (size_t)pt->n_out * n);
+  if (pt->n_ic_iso > 0) VF_ALLOC(err, w->acc, mode_slice_size(pt, 0) + mode_slice_size(pt, 1));
   w->drv = ode_driver_alloc(&ode_ndf15, n, err);
   VF_CHECK(err, w->drv != NULL, "cannot allocate the stiff integrator for %d variables", n);
   w->drv_ex = ode_driver_alloc(&ode_dopri5, n, err);
@@ -61,6 +71,7 @@ void pt_workspace_free(struct pt_mode_workspace *w) {
   free(w->ya);
   free(w->atol);
   free(w->y_out);
+  free(w->acc);
   if (w->drv != NULL) ode_driver_free(w->drv);
   if (w->drv_ex != NULL) ode_driver_free(w->drv_ex);
   free(w);
@@ -440,26 +451,30 @@ static void adiabatic(const struct pt_mode *m, const struct background *ba, stru
   ic->F3_ur = 2. * kt3 / (7. * (12. * fn + 45.));
 }
 
-/* The adiabatic mode (if in `ic`) plus the species' isocurvature modes of `ic`; without the adiabatic
- * mode everything else, the metric included, starts at zero (the isocurvature mode's gravity builds the
+/* Initial mode w->ic_mode: the adiabatic one (or its derivative with respect to a_*), or a species' isocurvature mode
+ * with unit amplitude, everything else, the metric included, at zero (the isocurvature mode's gravity builds the
  * rest: CLASS's isocurvature modes start on series whose leading terms are these). */
 static int initial_state(struct pt_mode_workspace *w, vf_err *err) {
   const struct background *ba = w->ba;
   const struct perturbations *pt = w->pt;
   memset(w->y, 0, (size_t)pt->n_y * sizeof(double));
-  if (pt->ic_ad) {
-    struct pt_adiabatic ic;
-    adiabatic(&w->m, ba, &ic);
-    w->y[pt->index_eta] = ic.eta;
+  if (w->ic_mode > 0) {
     for (int s = 0; s < ba->n_species; s++) {
       const struct species_pt *spt = ba->type[s]->pt;
-      if (spt == NULL) continue;
-      VF_TRY(err, spt->initial(&w->m, s, &ic, w->y + pt->offset[s], err));
+      if (spt != NULL && spt->iso_name != NULL && strcasecmp(spt->iso_name, pt->ic_iso[w->ic_mode - 1]) == 0)
+        VF_TRY(err, spt->iso_initial(&w->m, s, w->y + pt->offset[s], err));
     }
+    return VF_OK;
+  }
+  struct pt_adiabatic ic;
+  adiabatic(&w->m, ba, &ic);
+  w->y[pt->index_eta] = ic.eta;
+  for (int s = 0; s < ba->n_species; s++) {
+    const struct species_pt *spt = ba->type[s]->pt;
+    if (spt == NULL) continue;
+    VF_TRY(err, spt->initial(&w->m, s, &ic, w->y + pt->offset[s], err));
   }
   if (pt->ic_epoch_derivative) { /* the species with the hook get their derivative; the rest starts at zero */
-    struct pt_adiabatic ic;
-    adiabatic(&w->m, ba, &ic);
     memcpy(w->y_tmp, w->y, (size_t)pt->n_y * sizeof(double));
     memset(w->y, 0, (size_t)pt->n_y * sizeof(double));
     for (int s = 0; s < ba->n_species; s++) {
@@ -470,12 +485,6 @@ static int initial_state(struct pt_mode_workspace *w, vf_err *err) {
       VF_TRY(err, spt->epoch_derivative(&w->m, s, &ic, w->y + pt->offset[s], err));
     }
   }
-  for (int i = 0; i < pt->n_ic_iso; i++)
-    for (int s = 0; s < ba->n_species; s++) {
-      const struct species_pt *spt = ba->type[s]->pt;
-      if (spt != NULL && spt->iso_name != NULL && strcasecmp(spt->iso_name, pt->ic_iso[i]) == 0)
-        VF_TRY(err, spt->iso_initial(&w->m, s, pt->ic_ad, w->y + pt->offset[s], err));
-    }
   return VF_OK;
 }
 
@@ -488,8 +497,8 @@ static int mode_error(const struct pt_mode_workspace *w, double t_a, double t_b,
           w->m.k, w->pt->gamma_k[w->m.index_angle], w->m.ap.tca, w->m.ap.ufa_ur, w->m.ap.rsa, t_a, t_b, reason);
 }
 
-int pt_mode_solve(struct perturbations *pt, const struct background *ba, const struct thermodynamics *th,
-                  struct pt_mode_workspace *w, int ia, int ik, struct pt_history *hist, vf_err *err) {
+static int solve_one(struct perturbations *pt, const struct background *ba, const struct thermodynamics *th,
+                     struct pt_mode_workspace *w, int ia, int ik, struct pt_history *hist, vf_err *err) {
   const struct pt_precision *pr = &pt->pr;
   struct pt_mode *m = &w->m;
   w->pt = pt;
@@ -630,5 +639,40 @@ int pt_mode_solve(struct perturbations *pt, const struct background *ba, const s
     }
     expand(w, w->ya, w->y);
   }
+  return VF_OK;
+}
+
+/* The weight of the unit isocurvature mode i in the mode's transfers: its amplitude per unit R, times the correlation
+ * with R when the adiabatic mode is there (species_pt.iso_weight). */
+static double iso_weight(const struct perturbations *pt, const struct background *ba, int i, double k) {
+  for (int s = 0; s < ba->n_species; s++) {
+    const struct species_pt *spt = ba->type[s]->pt;
+    if (spt != NULL && spt->iso_name != NULL && strcasecmp(spt->iso_name, pt->ic_iso[i]) == 0)
+      return spt->iso_weight(ba, s, k, pt->ic_ad);
+  }
+  return NAN; /* perturbations_init checked every name (check_ic) */
+}
+
+/* CLASS's way with isocurvature modes: each initial mode is integrated with unit amplitude (the steps the error
+ * control takes do not depend on the primordial amplitudes), and the mode's samples and sources are their sum
+ * weighted by the amplitudes: T = T_ad + c_i s_i(k) T_i (everything stored is linear in the initial state). The
+ * history is the first mode of the list's, at unit amplitude. */
+int pt_mode_solve(struct perturbations *pt, const struct background *ba, const struct thermodynamics *th,
+                  struct pt_mode_workspace *w, int ia, int ik, struct pt_history *hist, vf_err *err) {
+  w->ic_mode = 0;
+  if (pt->n_ic_iso == 0) return solve_one(pt, ba, th, w, ia, ik, hist, err);
+  double *slice[2] = {pt->samples != NULL ? pt->samples + ((size_t)ia * pt->n_k + ik) * pt->n_z * pt->sl.n : NULL,
+                      pt->sources != NULL ? pt->sources + ((size_t)ia * pt->n_k + ik) * pt->n_tau_src * PT_N_SRC : NULL};
+  size_t n[2] = {mode_slice_size(pt, 0), mode_slice_size(pt, 1)};
+  double *acc[2] = {w->acc, w->acc + n[0]};
+  for (int j = pt->ic_ad ? 0 : 1, first = 1; j <= pt->n_ic_iso; j++, first = 0) {
+    w->ic_mode = j;
+    VF_TRY(err, solve_one(pt, ba, th, w, ia, ik, first ? hist : NULL, err));
+    double weight = j == 0 ? 1. : iso_weight(pt, ba, j - 1, pt->k[ik]);
+    for (int b = 0; b < 2; b++)
+      for (size_t i = 0; i < n[b]; i++) acc[b][i] = (first ? 0. : acc[b][i]) + weight * slice[b][i];
+  }
+  for (int b = 0; b < 2; b++)
+    if (n[b] > 0) memcpy(slice[b], acc[b], n[b] * sizeof(double));
   return VF_OK;
 }

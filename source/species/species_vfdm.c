@@ -805,18 +805,24 @@ static int vfdm_pt_epoch_derivative(const struct pt_mode *m, int is, const struc
   return VF_OK;
 }
 
-/* species_pt.iso_initial: the frozen mode G with Z = S a / a_osc (vfdm_iso.h), added to delta_L1 and delta_L0 (the
- * state's u_L0 = delta_L0 + 4 eta D/y takes delta_L0's change) */
-static int vfdm_pt_iso_initial(const struct pt_mode *m, int is, int with_adiabatic, double *v, vf_err *err) {
+/* species_pt.iso_initial: the frozen mode G with Z = a / a_osc (unit S, vfdm_iso.h) in delta_L1 and delta_L0 (the
+ * state's u_L0 = delta_L0 + 4 eta D/y, eta = 0) */
+static int vfdm_pt_iso_initial(const struct pt_mode *m, int is, double *v, vf_err *err) {
   const struct vfdm *self = m->ba->data[is];
   VF_CHECK(err, self->iso.on, "vector field: its isocurvature mode was not asked for (ic)");
   struct vfdm_pt_background b;
   vfdm_pt_background_at(m, is, &b);
   double d_L0, d_L1, theta = m->bg.var[m->ba->var_offset[is] + VFDM_THETA];
-  vfdm_iso_state(&self->iso, with_adiabatic, m->k, m->bg.a / self->a_osc, b.kappa, b.y, theta, &d_L0, &d_L1);
-  v[VFDM_DELTA_L1] += d_L1;
-  v[VFDM_U_L0] += d_L0;
+  vfdm_iso_unit_state(m->bg.a / self->a_osc, b.kappa, b.y, theta, &d_L0, &d_L1);
+  v[VFDM_DELTA_L1] = d_L1;
+  v[VFDM_U_L0] = d_L0;
   return VF_OK;
+}
+
+/* species_pt.iso_weight: S(k)/R(k), times c_ad_vfi with the adiabatic mode (vfdm_iso.h) */
+static double vfdm_pt_iso_weight(const struct background *ba, int is, double k, int with_adiabatic) {
+  const struct vfdm *self = ba->data[is];
+  return vfdm_iso_weight(&self->iso, k, with_adiabatic);
 }
 
 /* (rho_A + P_A) theta_A / (rho_A aH kappa) without its eta terms, from the state's form u */
@@ -968,6 +974,7 @@ static const struct species_pt vfdm_pt = {
     .approx_time = vfdm_pt_approx_time,
     .iso_name = "vfi",
     .iso_initial = vfdm_pt_iso_initial,
+    .iso_weight = vfdm_pt_iso_weight,
     .epoch_derivative = vfdm_pt_epoch_derivative,
 };
 

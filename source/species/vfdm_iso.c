@@ -50,10 +50,12 @@ int vfdm_iso_read(struct ini *ini, struct vfdm_iso *iso, int is_frw, vf_err *err
   return VF_OK;
 }
 
-void vfdm_iso_state(const struct vfdm_iso *iso, int with_ad, double k, double a_over_aosc, double kappa, double y,
-                    double theta, double *d_L0, double *d_L1) {
-  double S = iso->f * pow(k / iso->k_pivot, 0.5 * iso->dn) * (with_ad ? iso->c_ad : 1.);
+double vfdm_iso_weight(const struct vfdm_iso *iso, double k, int with_ad) {
+  return iso->f * pow(k / iso->k_pivot, 0.5 * iso->dn) * (with_ad ? iso->c_ad : 1.);
+}
+
+void vfdm_iso_unit_state(double a_over_aosc, double kappa, double y, double theta, double *d_L0, double *d_L1) {
   double r = 4. * kappa / (4. * kappa + y), p = kappa * theta;
-  *d_L1 = S * a_over_aosc * (1. + p / 6.);
+  *d_L1 = a_over_aosc * (1. + p / 6.);
   *d_L0 = (theta * (1. + r) - 2. * kappa) / (1. + 2. * r) * *d_L1;
 }
