@@ -71,6 +71,8 @@ static int check_options(const struct ode_options *opt, int n, double t0, double
   VF_CHECK(err, opt->h_init >= 0.0 && opt->h_min >= 0.0 && opt->h_max >= 0.0,
            "ODE step sizes h_init = %g, h_min = %g, h_max = %g must be >= 0 (0: automatic)",
            opt->h_init, opt->h_min, opt->h_max);
+  VF_CHECK(err, opt->newton_tol >= 0.0 && opt->newton_tol <= 1.0, "ODE newton_tol = %g must be in [0, 1] (0: 0.5)",
+           opt->newton_tol);
   VF_CHECK(err, opt->max_steps >= 0, "ODE max_steps = %ld must be >= 0 (0: automatic)", opt->max_steps);
   VF_CHECK(err, isfinite(t0) && isfinite(t1), "ODE interval [%g, %g] must be finite", t0, t1);
   for (int i = 0; i < n; i++)
@@ -112,7 +114,8 @@ int ode_driver_integrate(struct ode_driver *d, int n, ode_rhs_fn f, ode_jac_fn j
   VF_TRY(err, check_options(opt, n, t0, t1, y, n_out, t_out, y_out, err));
   struct ode_ctx ctx = {.sys = {n, f, jac, params},
                         .ctl = {opt->rtol, opt->atol, opt->atol_vec, opt->h_init, opt->h_min,
-                                opt->h_max > 0.0 ? opt->h_max : fabs(t1 - t0)},
+                                opt->h_max > 0.0 ? opt->h_max : fabs(t1 - t0),
+                                opt->newton_tol > 0.0 ? opt->newton_tol : 0.5},
                         .work = d->work,
                         .jpat = d->jpat,
                         .jocc = d->jocc,

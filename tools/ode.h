@@ -44,6 +44,11 @@ struct ode_options {
   double h_min;           /* 0: only the roundoff limit 16 eps |t| */
   double h_max;           /* 0: |t1 - t0| */
   long max_steps;         /* accepted steps before failing; 0: 1000000 */
+  double newton_tol;      /* ode_ndf15: its Newton iteration stops when the estimated error of the corrector is
+                             below this fraction of the error test's tolerance; 0: 0.5 (MATLAB's ode15s). The
+                             result moves by up to that much when a tiny change of the problem changes the
+                             number of iterations: smaller makes it a smoother function of the problem's
+                             parameters, at the cost of iterations */
 };
 
 /* rtol 1e-6, atol 1e-12, everything else automatic. */
@@ -72,6 +77,7 @@ struct ode_control {
   double rtol, atol;
   const double *atol_vec;
   double h_init, h_min, h_max;
+  double newton_tol;
 };
 
 /* Everything a stepper is given for one integration. */

@@ -168,7 +168,7 @@ static int factorise(struct ndf15 *s, struct ode_ctx *ctx, double hinvGak, int f
 static int newton(struct ndf15 *s, struct ode_ctx *ctx, double t_new, double hinvGak, double *ynew,
                   int *ok, vf_err *err) {
   int n = ctx->sys.n;
-  double minnrm = 100.0 * DBL_EPSILON * ode_norm(n, ynew, s->w), oldnrm = 0.0;
+  double minnrm = 100.0 * DBL_EPSILON * ode_norm(n, ynew, s->w), oldnrm = 0.0, tol = ctx->ctl.newton_tol;
   /* M was factorised for lu_hinvGak: scaling the correction by 2/(1 + rc) balances the error this
    * makes on stiff (factor 1/rc) and non-stiff (factor 1) components, as in VODE. */
   double rc = hinvGak / s->lu_hinvGak, scale = 2.0 / (1.0 + rc);
@@ -192,7 +192,7 @@ static int newton(struct ndf15 *s, struct ode_ctx *ctx, double t_new, double hin
       return VF_OK;
     }
     if (iter == 1) {
-      if (s->have_rate && newnrm * s->rate / (1.0 - s->rate) <= 0.05) { /* stricter: old rate */
+      if (s->have_rate && newnrm * s->rate / (1.0 - s->rate) <= 0.1 * tol) { /* stricter: old rate */
         *ok = 1;
         return VF_OK;
       }
@@ -203,11 +203,11 @@ static int newton(struct ndf15 *s, struct ode_ctx *ctx, double t_new, double hin
       s->rate = fmax(0.9 * s->rate, newnrm / oldnrm);
       s->have_rate = 1;
       double errit = newnrm * s->rate / (1.0 - s->rate);
-      if (errit <= 0.5) {
+      if (errit <= tol) {
         *ok = 1;
         return VF_OK;
       }
-      if (iter == MAXIT || 0.5 < errit * pow(s->rate, MAXIT - iter)) return VF_OK;
+      if (iter == MAXIT || tol < errit * pow(s->rate, MAXIT - iter)) return VF_OK;
     }
     oldnrm = newnrm;
   }

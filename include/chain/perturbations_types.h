@@ -24,6 +24,8 @@
 struct pt_precision {
   double tol;                                /* tol_perturbations_integration: relative tolerance */
   double tol_perturbations_abs_over_rel;     /* absolute tolerance / (tol |delta_cdm|) */
+  double tol_newton;                         /* tol_perturbations_newton: the stiff stepper's Newton iteration
+                                                to this fraction of the error test (ode_options.newton_tol) */
   double start_small_k_at_tau_c_over_tau_h;  /* start when tau_c conf_H is below this ... */
   double start_large_k_at_tau_h_over_tau_k;  /* ... or k / conf_H is below this, whichever first */
   double tight_coupling_trigger_tau_c_over_tau_h; /* tca ends when tau_c conf_H exceeds this */

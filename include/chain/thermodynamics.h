@@ -36,6 +36,8 @@ struct thermo_precision {
   double dlnz_mid;
   double dlnz_high;       /* spacing above z_mid */
   double rtol;            /* of the stiff integration (tol_thermo_integration) */
+  double newton_tol;   /* tol_thermo_newton: the stiff stepper's Newton iteration to this fraction of the
+                          error test (ode_options.newton_tol) */
   double reio_start_factor; /* reionisation starts at z_reio + factor * width (8) */
   double tau_reio_tol;    /* relative tolerance on tau_reio when it is the input
                              (reionization_optical_depth_tol) */

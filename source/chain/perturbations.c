@@ -18,6 +18,7 @@
 static void precision_defaults(struct pt_precision *pr) {
   pr->tol = 3e-6; /* CLASS: 1e-5; here that leaves 0.05 % noise in P(k) */
   pr->tol_perturbations_abs_over_rel = 0.01;
+  pr->tol_newton = 1e-2; /* 0.5 (MATLAB's) lets a 1e-9 change of the cosmology move P by 4e-5 */
   pr->start_small_k_at_tau_c_over_tau_h = 0.0003; /* CLASS: 0.0015; converges P at z = 1020 */
   pr->start_large_k_at_tau_h_over_tau_k = 0.07;
   pr->tight_coupling_trigger_tau_c_over_tau_h = 0.005; /* CLASS: 0.015; EE at l ~ 20-30 needs this */
@@ -82,6 +83,7 @@ static int read_precision(struct pt_precision *pr, struct ini *ini, vf_err *err)
   } reals[] = {
       {"tol_perturbations_integration", &pr->tol},
       {"tol_perturbations_abs_over_rel", &pr->tol_perturbations_abs_over_rel},
+      {"tol_perturbations_newton", &pr->tol_newton},
       {"start_small_k_at_tau_c_over_tau_h", &pr->start_small_k_at_tau_c_over_tau_h},
       {"start_large_k_at_tau_h_over_tau_k", &pr->start_large_k_at_tau_h_over_tau_k},
       {"tight_coupling_trigger_tau_c_over_tau_h", &pr->tight_coupling_trigger_tau_c_over_tau_h},
@@ -116,6 +118,8 @@ static int read_precision(struct pt_precision *pr, struct ini *ini, vf_err *err)
   char where[256];
   VF_CHECK(err, pr->tol < 1e-2, "%s: must be below 1e-2",
            ini_where(ini, "tol_perturbations_integration", where, sizeof where));
+  VF_CHECK(err, pr->tol_newton <= 0.5, "%s: must be at most 0.5",
+           ini_where(ini, "tol_perturbations_newton", where, sizeof where));
   VF_CHECK(err, pr->k_bao_width > 1, "%s: must be above 1", ini_where(ini, "k_bao_width", where, sizeof where));
   VF_CHECK(err, pr->k_max_over_k_pk_max >= 1, "%s: must be at least 1",
            ini_where(ini, "k_max_over_k_pk_max", where, sizeof where));

@@ -574,6 +574,7 @@ static int solve_one(struct perturbations *pt, const struct background *ba, cons
 
   struct ode_options opt = ode_default_options();
   opt.rtol = pr->tol;
+  opt.newton_tol = pr->tol_newton;
   opt.atol_vec = w->atol;
   int iz = 0;
   for (int p = 0; p + 1 < n_edge; p++) {

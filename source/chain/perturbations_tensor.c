@@ -240,6 +240,7 @@ int pt_tensor_mode_solve(struct perturbations *pt, const struct background *ba, 
       ba->type[s]->pt->tensor_initial(m, s, c * x * x * h_ini, w->y + pt->offset[s]);
   struct ode_options opt = ode_default_options();
   opt.rtol = pr->tol;
+  opt.newton_tol = pr->tol_newton;
   opt.atol_vec = w->atol;
   int iz = 0;
   for (int p = 0; p < 4; p++) {

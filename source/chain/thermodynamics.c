@@ -85,6 +85,7 @@ void thermodynamics_defaults(struct thermodynamics *th) {
   pr->dlnz_mid = 2e-3;
   pr->dlnz_high = 0.05;
   pr->rtol = 1e-7;
+  pr->newton_tol = 1e-3; /* 0.5 (MATLAB's) lets a 1e-9 change of the cosmology move x_e by 7e-7 */
   pr->reio_start_factor = 8.;
   pr->tau_reio_tol = 1e-4;
   /* RECFAST 1.5.2 with CLASS v3's defaults */
@@ -165,6 +166,7 @@ int thermodynamics_read(struct thermodynamics *th, struct ini *ini, vf_err *err)
   /* precision, with CLASS's key names */
   struct thermo_precision *pr = &th->pr;
   VF_TRY(err, read_in_range(ini, "tol_thermo_integration", &pr->rtol, 0., 1, 1e-2, 0, err));
+  VF_TRY(err, read_in_range(ini, "tol_thermo_newton", &pr->newton_tol, 0., 1, 0.5, 0, err));
   VF_TRY(err, read_in_range(ini, "reionization_z_start_max", &pr->z_low, 1., 0, 1e3, 0, err));
   VF_TRY(err, read_in_range(ini, "reionization_start_factor", &pr->reio_start_factor, 1., 0, 100., 0, err));
   VF_TRY(err, read_in_range(ini, "reionization_optical_depth_tol", &pr->tau_reio_tol, 0., 1, 0.1, 0, err));
@@ -383,6 +385,7 @@ static int rate_era(const struct background *ba, const struct thermodynamics *th
   struct rhs_params par = {ba, th, st->neutral};
   struct ode_options opt = ode_default_options();
   opt.rtol = th->pr.rtol;
+  opt.newton_tol = th->pr.newton_tol;
   /* fractions to 1e-12 at the default rtol (the neutral ones start near 1e-10), dT to 1e-8 K */
   const double atol[N_Y] = {1e-12 * th->pr.rtol / 1e-7, 1e-12 * th->pr.rtol / 1e-7, 1e-8};
   opt.atol_vec = atol;
