@@ -274,7 +274,9 @@ static int los_lensing(const struct transfer *tr, const struct los *ls, struct l
   const struct perturbations *pt = ls->pt;
   const double chi_star = tr->tau_0 - tr->tau_star;
   const double h_max = 2. * VF_PI / (q * tr->pr.phi_points_per_period);
-  const int n_f = (int)ceil(chi_star / fmin(h_max, chi_star / 400.)) + 1;
+  /* at least 400 steps: counted as such, since ceil(chi_star / (chi_star / 400)) is 400 or 401 by rounding, and that
+   * flip moved C_2^phiphi by 7e-6 between cosmologies 1e-8 apart */
+  const int n_f = (int)fmax(400., ceil(chi_star / h_max)) + 1;
   const double h = chi_star / (n_f - 1);
   for (int il = 0; il < tr->n_l_phi; il++) tr->delta[((size_t)TR_PHI * tr->n_l + il) * tr->n_q + iq] = 0;
   int hint = 0, n_l = 0; /* the multipoles that reach this q: q <= phi_q_max_over_l (l + 25) */
