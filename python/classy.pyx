@@ -544,6 +544,9 @@ cdef class Class:
         cdef const C.perturbations *pt = &self.c.pt
         if pt.n_tau_src == 0:
             raise CosmoSevereError("get_sources: no sources were computed (output = tCl, pCl or lCl)")
+        if pt.n_comp > 1:
+            raise CosmoSevereError("get_sources: the sources of one initial state, not of a partly correlated "
+                                   "isocurvature mode (|c_ad_vfi| < 1)")
         cdef int ik, it
         k = np.array([pt.k[ik] for ik in range(pt.n_k)])
         tau = np.array([pt.tau_src[it] for it in range(pt.n_tau_src)])
@@ -867,6 +870,9 @@ cdef class Class:
         get_pk_and_k_and_z; k in h/Mpc and P in (Mpc/h)^3 with h_units, k^2 then in (h/Mpc)^2."""
         cdef int ia, ik, j, iz_pt
         cdef const C.perturbations *pt = &self.c.pt
+        if pt.n_comp > 1:
+            raise CosmoSevereError("get_Weyl_pk_and_k_and_z: the ratio of one initial state, not of a partly "
+                                   "correlated isocurvature mode (|c_ad_vfi| < 1)")
         pk, k, z = self.get_pk_and_k_and_z(nonlinear=nonlinear, h_units=h_units, gamma_k=gamma_k)
         ia = self._angle(gamma_k)
         ratio = np.empty(pk.shape)

@@ -86,6 +86,7 @@ cdef extern from "perturbations.h":
         int n_z_pk
         double z_pk[50]
         double z_max_pk, k_max_pk
+        int n_comp
         int n_k_output
         double k_output[30]
         int n_angles

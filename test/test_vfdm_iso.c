@@ -12,7 +12,13 @@
  *      amplitudes; with unit modes this checks that a joint run's modes are the single runs', the metric starting
  *      at zero in the pure one, to the spectra's interpolation).
  *   4. Zero amplitude (f_vfi = 0, ic = ad, vfi) is the adiabatic run.
- *   5. Errors: c_ad_vfi missing or |c_ad_vfi| < 1 with ic = ad, vfi; vfi without a vector field.
+ *   5. Errors: c_ad_vfi missing or |c_ad_vfi| > 1 with ic = ad, vfi; vfi without a vector field; transfer files
+ *      (mTk) with |c_ad_vfi| < 1.
+ *   7. Partly correlated and uncorrelated in one run (two components, pt->n_comp): P[c = 0] = P[ad] + P[vfi] and
+ *      P[c = 0.6] = P[ad] + 0.6 (P[ad + vfi] - P[ad - vfi])/2 + P[vfi] at the modes (1e-26 eV, f_vfi = 0.3, item 3's
+ *      runs), to rounding since every run integrates the same unit modes; the unlensed C_l (TT, EE, phiphi, per angle
+ *      and isotropic, 1e-24 eV) of c = 0 against those of ad plus item 2's vfi; d P / d ln a_* of c = 0 against the
+ *      adiabatic run's (its derivative is the adiabatic one's, its P has the vfi power too).
  *   6. Issue 24, item 2: d ln P / d ln a_* of one run (vf_dpk_dlna_star, epoch_derivative.h) against the two-run
  *      central difference at a_* e^(+-1/2) (1e-26 eV; their second difference is <= 1.6e-4 of P), and 0 at
  *      gamma_k = pi/2. */
@@ -108,6 +114,12 @@ static double cl_ratio(const struct harmonic *a, const struct harmonic *b, doubl
   return worst;
 }
 
+/* base with its line "ic = vfi" replaced by ic */
+static void with_ic(char *out, size_t size, const char *base, const char *ic) {
+  const char *at = strstr(base, "ic = vfi\n");
+  snprintf(out, size, "%.*s%s%s", (int)(at - base), base, ic, at + strlen("ic = vfi\n"));
+}
+
 /* 2 */
 static void scaling(void) {
   struct cosmology r[2];
@@ -132,21 +144,42 @@ static void scaling(void) {
            "P %.1e\n", worst, pk);
     CHECK(worst <= 1e-12 && pk <= 1e-12, "amplitude squared: C_l %.3g, P %.3g", worst, pk);
   }
+  /* 7: c_ad_vfi = 0 in one run against ad plus vfi (f_vfi = 1, r[0]), the unlensed C_l */
+  struct cosmology s[2];
+  with_ic(e[0], sizeof e[0], base, "ic = ad\n");
+  with_ic(e[1], sizeof e[1], base, "ic = ad, vfi\nc_ad_vfi = 0\nf_vfi = 1\n");
+  if (run(e[0], &s[0], 1, &err) && run(e[1], &s[1], 1, &err) && r[0].stage == STAGE_DONE) {
+    static const int which[3] = {CL_TT, CL_EE, CL_PP};
+    double worst = 0;
+    for (int g = 0; g <= 2; g++) {
+      const struct harmonic *h0 = g < 2 ? &s[0].cla.hr[g] : &s[0].hr, *h1 = g < 2 ? &s[1].cla.hr[g] : &s[1].hr,
+                            *hv = g < 2 ? &r[0].cla.hr[g] : &r[0].hr;
+      for (int j = 0; j < 3; j++)
+        for (int l = 2; l <= 600; l++)
+          worst = fmax(worst, fabs(h1->cl[which[j]][l] / (h0->cl[which[j]][l] + hv->cl[which[j]][l]) - 1));
+    }
+    printf("one run with c_ad_vfi = 0, 1e-24 eV: unlensed C_l (TT, EE, phiphi, per angle and isotropic) against C_l[ad] + "
+           "C_l[vfi]: %.1e\n", worst);
+    CHECK(worst <= 1e-12, "c_ad_vfi = 0, C_l: %.3g", worst);
+  }
+  chain_free(&s[0]);
+  chain_free(&s[1]);
   chain_free(&r[0]);
   chain_free(&r[1]);
 }
 
 /* 3 and 4 */
 static void superposition(void) {
-  static const char *const ic[5] = {"ic = ad\n", "ic = ad, vfi\nc_ad_vfi = 1\n", "ic = ad, vfi\nc_ad_vfi = -1\n",
-                                    "ic = vfi\n", "ic = ad, vfi\nc_ad_vfi = 1\nf_vfi = 0\n"};
-  struct cosmology r[5];
+  static const char *const ic[7] = {"ic = ad\n", "ic = ad, vfi\nc_ad_vfi = 1\n", "ic = ad, vfi\nc_ad_vfi = -1\n",
+                                    "ic = vfi\n", "ic = ad, vfi\nc_ad_vfi = 1\nf_vfi = 0\n",
+                                    "ic = ad, vfi\nc_ad_vfi = 0\n", "ic = ad, vfi\nc_ad_vfi = 0.6\n"};
+  struct cosmology r[7];
   vf_err err;
   int ok = 1;
-  for (int i = 0; i < 5; i++) {
+  for (int i = 0; i < 7; i++) {
     char e[512];
-    snprintf(e, sizeof e, "m_vf = 1e-26\ngamma_k = 0\noutput = mPk\nz_pk = 0\n%s%s", i == 0 ? "" : i == 4 ? "" : "f_vfi = 0.3\n",
-             ic[i]);
+    snprintf(e, sizeof e, "m_vf = 1e-26\ngamma_k = 0\noutput = mPk\nz_pk = 0\n%s%s%s", i == 0 ? "" : i == 4 ? "" : "f_vfi = 0.3\n",
+             ic[i], i == 0 || i == 5 ? "vf_dpk_dlna_star = yes\n" : "");
     ok &= run(e, &r[i], 1, &err);
   }
   if (ok) {
@@ -165,19 +198,49 @@ static void superposition(void) {
            "against ad: %.1e\n", worst, zero);
     CHECK(worst <= 1e-4, "superposition: %.3g", worst);
     CHECK(zero <= 1e-12, "zero amplitude: %.3g", zero);
+    /* 7: at the modes themselves (the splines' knots) */
+    double unc = 0, part = 0;
+    for (int ik = 0; ik < r[0].pt.n_k; ik++) {
+      double k = r[0].pt.k[ik], p[7];
+      for (int i = 0; i < 7; i++)
+        if (spectra_pk_at(&r[i].sp, k, 0., 0, &p[i], &err) != VF_OK) {
+          CHECK(0, "%s", err.msg);
+          goto done;
+        }
+      unc = fmax(unc, fabs(p[5] / (p[0] + p[3]) - 1));
+      part = fmax(part, fabs(p[6] / (p[0] + 0.6 * (p[1] - p[2]) / 2. + p[3]) - 1));
+    }
+    printf("one run with c_ad_vfi = 0 against P[ad] + P[vfi] at the %d modes: %.1e; c_ad_vfi = 0.6 against P[ad] + 0.6 "
+           "(P[ad + vfi] - P[ad - vfi])/2 + P[vfi]: %.1e\n", r[0].pt.n_k, unc, part);
+    CHECK(unc <= 1e-12 && part <= 1e-12, "|c_ad_vfi| < 1 in one run: c = 0 %.3g, c = 0.6 %.3g", unc, part);
+    const struct epoch_derivative *ad = &r[0].ed, *c0 = &r[5].ed;
+    double d_dpk = 0, d_pk = 0;
+    for (int ik = 0; ik < ad->n_k; ik++) {
+      double p3;
+      if (spectra_pk_at(&r[3].sp, ad->k[ik], 0., 0, &p3, &err) != VF_OK) {
+        CHECK(0, "%s", err.msg);
+        goto done;
+      }
+      d_dpk = fmax(d_dpk, fabs(c0->dpk[ik] - ad->dpk[ik]) / ad->pk[ik]);
+      d_pk = fmax(d_pk, fabs(c0->pk[ik] / (ad->pk[ik] + p3) - 1));
+    }
+    printf("d P / d ln a_* with c_ad_vfi = 0 against the adiabatic run's: %.1e of P; its P against P[ad] + P[vfi]: %.1e\n",
+           d_dpk, d_pk);
+    CHECK(d_dpk <= 1e-12 && d_pk <= 1e-12, "d P / d ln a_*, c_ad_vfi = 0: %.3g, %.3g", d_dpk, d_pk);
   }
 done:
-  for (int i = 0; i < 5; i++) chain_free(&r[i]);
+  for (int i = 0; i < 7; i++) chain_free(&r[i]);
 }
 
 /* 5 */
 static void errors(void) {
   static const struct {
     const char *input, *needle;
-  } bad[3] = {{"m_vf = 1e-26\nic = ad, vfi\noutput = mPk\n", "c_ad_vfi"},
-              {"m_vf = 1e-26\nic = ad, vfi\nc_ad_vfi = 0.5\noutput = mPk\n", "c_ad_vfi"},
-              {"m_vf = 1e-26\nOmega_vf = 0\nOmega_cdm = 0.26\nic = vfi\noutput = mPk\n", "vfi"}};
-  for (int i = 0; i < 3; i++) {
+  } bad[4] = {{"m_vf = 1e-26\nic = ad, vfi\noutput = mPk\n", "c_ad_vfi"},
+              {"m_vf = 1e-26\nic = ad, vfi\nc_ad_vfi = 1.5\noutput = mPk\n", "c_ad_vfi"},
+              {"m_vf = 1e-26\nOmega_vf = 0\nOmega_cdm = 0.26\nic = vfi\noutput = mPk\n", "vfi"},
+              {"m_vf = 1e-26\nic = ad, vfi\nc_ad_vfi = 0.5\noutput = mPk, mTk\n", "mTk"}};
+  for (int i = 0; i < 4; i++) {
     struct cosmology r;
     vf_err err;
     int ran = run(bad[i].input, &r, 0, &err);

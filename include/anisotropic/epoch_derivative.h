@@ -8,7 +8,9 @@
  * same modes), gives
  *   d P / d ln a_* = 2 (2 pi^2 / k^3) P_R T_ad T_d,   d ln P / d ln a_* = 2 T_d / T_ad
  * exactly (P is quadratic in the mode amplitudes), at the modes' k, for each gamma_k, at z_pk[0]; written to
- * <root>pk_dlna_star.dat. It costs one more perturbation stage. */
+ * <root>pk_dlna_star.dat. It costs one more perturbation stage. With a vector-field isocurvature mode (ic = ad, vfi),
+ * which does not depend on a_*, T_ad is the transfer correlated with R (T_ad + c S/R T_vfi) and P has the
+ * uncorrelated component's power too (perturbations_types.h, n_comp). */
 #ifndef VF_EPOCH_DERIVATIVE_H
 #define VF_EPOCH_DERIVATIVE_H
 

@@ -157,7 +157,10 @@ struct perturbations {
   double *k;                        /* 1/Mpc, increasing */
   int n_z;
   double *z, *tau_z;                /* sample times, z decreasing (tau increasing) */
-  double *samples;                  /* [((angle * n_k + k) * n_z + z) * sl.n + j] */
+  int n_comp;                       /* uncorrelated components of the initial state: 1, or 2 with an isocurvature
+                                       mode partly correlated with the adiabatic one (species_pt.iso_weights):
+                                       every spectrum is the sum of theirs (perturbations_component) */
+  double *samples;                  /* [(((comp * n_angles + angle) * n_k + k) * n_z + z) * sl.n + j] */
   int n_history;
   struct pt_history *history;       /* n_k_output * n_angles */
   int n_tau_src;                    /* source times (0 without C_l outputs), tau increasing */
@@ -168,7 +171,7 @@ struct perturbations {
   double tau_rec_end;               /* where the visibility has fallen to 1e-3 of its maximum */
   double *src_g;                    /* visibility function at tau_src */
   double *src_exp_m_kappa;          /* e^-kappa at tau_src */
-  double *sources;                  /* [((angle * n_k + k) * n_tau_src + it) * PT_N_SRC + j] */
+  double *sources;                  /* [(((comp * n_angles + angle) * n_k + k) * n_tau_src + it) * PT_N_SRC + j] */
   int n_out;                        /* every time a mode reports at: tau_z and tau_src merged */
   double *tau_out;
   int *out_index;                   /* >= 0: sample z index; < 0: source time -1 - index */
@@ -179,6 +182,21 @@ struct perturbations {
 /* Sampled quantity j (pt->sl) of (angle ia, mode ik) at sample iz. */
 static inline double perturbations_sample(const struct perturbations *pt, int ia, int ik, int iz, int j) {
   return pt->samples[(((size_t)ia * pt->n_k + ik) * pt->n_z + iz) * pt->sl.n + j];
+}
+
+/* The same, of component ic (0 ... n_comp - 1). */
+static inline double perturbations_sample_comp(const struct perturbations *pt, int ic, int ia, int ik, int iz, int j) {
+  return pt->samples[((((size_t)ic * pt->n_angles + ia) * pt->n_k + ik) * pt->n_z + iz) * pt->sl.n + j];
+}
+
+/* Component ic of pt as a perturbation stage of its own (n_comp = 1; it owns nothing: never free it), for the stages
+ * that are quadratic in the transfers to run once per component and add. */
+static inline struct perturbations perturbations_component(const struct perturbations *pt, int ic) {
+  struct perturbations v = *pt;
+  if (pt->samples != NULL) v.samples = pt->samples + (size_t)ic * pt->n_angles * pt->n_k * pt->n_z * pt->sl.n;
+  if (pt->sources != NULL) v.sources = pt->sources + (size_t)ic * pt->n_angles * pt->n_k * pt->n_tau_src * PT_N_SRC;
+  v.n_comp = 1;
+  return v;
 }
 
 /* Source j of (angle ia, mode ik) at source time it. */

@@ -51,4 +51,13 @@ int harmonic_couplings(const struct harmonic *hr_settings, const struct backgrou
                        const struct thermodynamics *th, const struct perturbations *pt, const struct transfer *tr,
                        const struct primordial *pm, int l_top, double *I[HC_N][HC_N_DL], vf_err *err);
 
+/* With an isocurvature mode partly correlated with the adiabatic one (pt->n_comp = 2): the components 1 ... n_comp - 1
+ * of pt at angle ia (perturbations_component), each through transfer and harmonic stages of its own (tr_settings,
+ * hr_settings: their input, before init) and, when I != NULL, its couplings to l_top, added to hr's C_l and to I:
+ * every spectrum is the sum over the uncorrelated components. hr and I hold component 0's. Nothing with n_comp = 1. */
+int harmonic_add_components(struct harmonic *hr, double *I[HC_N][HC_N_DL], const struct harmonic *hr_settings,
+                            const struct transfer *tr_settings, const struct background *ba,
+                            const struct thermodynamics *th, const struct perturbations *pt, int ia,
+                            const struct primordial *pm, int l_top, vf_err *err);
+
 #endif

@@ -148,9 +148,12 @@ struct species_pt {
   /* Sets that mode at m->tau in the species' variables y (zeros; the other species and the metric start at zero)
    * with unit amplitude: the stage integrates it alone and weights its transfers by iso_weight (CLASS's way). */
   int (*iso_initial)(const struct pt_mode *m, int is, double *y, vf_err *err);
-  /* That weight at mode k (1/Mpc): the mode's amplitude per unit R of the primordial spectrum, from the species'
-   * own keys, times its correlation with R when with_adiabatic. */
-  double (*iso_weight)(const struct background *ba, int is, double k, int with_adiabatic);
+  /* Its weights at mode k (1/Mpc), from the species' own keys: the mode's amplitude per unit R of the primordial
+   * spectrum is split into the part correlated with R (times the correlation c when with_adiabatic; all of it
+   * without) and the uncorrelated rest (sqrt(1 - c^2) of it, 0 without the adiabatic mode): the transfers are
+   * T_0 = T_ad + correlated T_iso and T_1 = uncorrelated T_iso, P = P_R (T_0^2 + T_1^2) (pt->n_comp). */
+  void (*iso_weights)(const struct background *ba, int is, double k, int with_adiabatic, double *correlated,
+                      double *uncorrelated);
 
   /* For d P / d ln a_* (epoch_derivative.h): replaces the species' adiabatic initial variables y (from ic) by
    * their derivative with respect to ln a_* (vf_frozen_mode_epoch); the species without it, and the metric,

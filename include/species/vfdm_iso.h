@@ -14,11 +14,10 @@
  *
  * The spectrum (CLASS's way, with R): S(k) = f_vfi (k/k_pivot)^(dn_vfi/2) R(k), i.e. P_S = f_vfi^2
  * (k/k_pivot)^dn_vfi P_R: dn_vfi is the tilt relative to R's (CLASS's n_cdi - n_s; the running is R's). With
- * ic = ad, vfi the two are fully correlated, c_ad_vfi = 1, or anticorrelated, -1: ad + c S G. Each is integrated
- * with unit amplitude (vfdm_iso_unit_state), the transfers weighted afterwards (vfdm_iso_weight; pt_mode_solve).
- * Partly or not correlated (|c_ad_vfi| < 1) needs a second run: P = P[ad + c vfi] + (1 - c^2) P[vfi] (every C_l
- * likewise, unlensed; lens the sum), an error here that says so. ic = vfi alone: the pure mode (c_ad_vfi
- * unused). */
+ * ic = ad, vfi the correlation is c_ad_vfi, -1 ... 1: P = P[ad + c S G] + (1 - c^2) P[S G] (every C_l likewise,
+ * unlensed; lensed after the sum). Each mode is integrated with unit amplitude (vfdm_iso_unit_state), the transfers
+ * weighted afterwards (vfdm_iso_weights; pt_mode_solve), into two uncorrelated components when |c| < 1
+ * (perturbations_types.h, n_comp). ic = vfi alone: the pure mode (c_ad_vfi unused). */
 #ifndef VF_VFDM_ISO_H
 #define VF_VFDM_ISO_H
 
@@ -29,15 +28,16 @@ struct vfdm_iso {
   int with_ad;    /* ad in it too */
   double f;       /* f_vfi */
   double dn;      /* dn_vfi */
-  double c_ad;    /* c_ad_vfi: 1 or -1 with ad */
+  double c_ad;    /* c_ad_vfi, -1 ... 1, with ad */
   double k_pivot; /* 1/Mpc, the primordial spectrum's (its key, read again) */
 };
 
 /* The keys (ic, f_vfi, dn_vfi, c_ad_vfi, k_pivot); is_frw: the mode needs the Bianchi I attractor. */
 int vfdm_iso_read(struct ini *ini, struct vfdm_iso *iso, int is_frw, vf_err *err);
 
-/* S(k)/R(k) = f_vfi (k/k_pivot)^(dn_vfi/2), times c_ad_vfi when with_ad: the weight of the unit mode's transfers. */
-double vfdm_iso_weight(const struct vfdm_iso *iso, double k, int with_ad);
+/* S(k)/R(k) = f_vfi (k/k_pivot)^(dn_vfi/2) split when with_ad into c_ad_vfi of it (correlated with R) and
+ * sqrt(1 - c_ad_vfi^2) of it (uncorrelated); without the adiabatic mode all of it is "correlated" (one state). */
+void vfdm_iso_weights(const struct vfdm_iso *iso, double k, int with_ad, double *correlated, double *uncorrelated);
 
 /* delta_L0, delta_L1 (the paper's variables) of the unit mode (S = 1) at a_over_aosc = a / a_osc, for kappa, y,
  * theta of the background. */

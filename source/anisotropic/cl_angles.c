@@ -52,11 +52,14 @@ static int spectra_at_angle(const struct background *ba, const struct thermodyna
   struct transfer tr = *tr_settings;
   tr.bessel_cache = bessel_cache;
   if (I != NULL) tr.l_neighbours_top = pt->l_max_cl;
+  const struct transfer tr_input = tr;
   VF_TRY(err, transfer_init(&tr, ba, th, pt, ia, err));
   *hr = *hr_settings;
   int status = harmonic_init(hr, ba, th, pt, &tr, pm, pt->l_max_sources_phi, err);
   if (status == VF_OK && I != NULL) status = harmonic_couplings(hr_settings, ba, th, pt, &tr, pm, pt->l_max_cl, I, err);
   transfer_free(&tr);
+  if (status == VF_OK)
+    status = harmonic_add_components(hr, I, hr_settings, &tr_input, ba, th, pt, ia, pm, pt->l_max_cl, err);
   for (int c = 0; status == VF_OK && c < CL_N; c++)
     for (int l = 0; hr->has[c] && l <= hr->l_max_pp; l++) hr->cl[c][l] *= modulation;
   if (status == VF_OK && co->lensing && le != NULL) status = cl_lens(co, hr, pt->l_max_cl, le, err);

@@ -19,8 +19,8 @@ int epoch_derivative_read(struct epoch_derivative *ed, struct ini *ini, const st
   int n_vf;
   background_mode_angles(ba, &n_vf);
   VF_CHECK(err, n_vf > 0, "%s: needs a vector field (Omega_vf > 0)", ini_where(ini, "vf_dpk_dlna_star", where, sizeof where));
-  VF_CHECK(err, (pt->output & PT_OUT_MPK) && pt->ic_ad && pt->n_ic_iso == 0,
-           "%s: needs output mPk and ic = ad (the derivative of the adiabatic state)",
+  VF_CHECK(err, (pt->output & PT_OUT_MPK) && pt->ic_ad,
+           "%s: needs output mPk and the adiabatic mode in ic (the derivative of its state)",
            ini_where(ini, "vf_dpk_dlna_star", where, sizeof where));
   return VF_OK;
 }
@@ -31,6 +31,7 @@ int epoch_derivative_init(struct epoch_derivative *ed, const struct perturbation
   if (!ed->wanted) return VF_OK;
   ed->pt = *pt_template;
   ed->pt.ic_epoch_derivative = 1;
+  ed->pt.n_ic_iso = 0; /* the isocurvature modes do not depend on a_* */
   ed->pt.n_k_output = 0;
   ed->has_pt = 1;
   VF_TRY(err, perturbations_init(&ed->pt, ba, th, err));
@@ -54,9 +55,12 @@ int epoch_derivative_init(struct epoch_derivative *ed, const struct perturbation
     ed->k[ik] = k;
     double norm = 2. * VF_PI * VF_PI / (k * k * k) * primordial_spectrum(pm, k);
     for (int ia = 0; ia < ed->n_angles; ia++) {
-      double t_ad = perturbations_sample(pt, ia, ik, iz, pt->sl.delta_m);
+      /* with isocurvature, t_ad is the component correlated with R, T_ad + c S/R T_iso, and the uncorrelated one
+       * (pt->n_comp = 2) adds to P but not to its derivative */
+      double t_ad = perturbations_sample(pt, ia, ik, iz, pt->sl.delta_m), t2 = t_ad * t_ad;
+      for (int ic = 1; ic < pt->n_comp; ic++) t2 += pow(perturbations_sample_comp(pt, ic, ia, ik, iz, pt->sl.delta_m), 2);
       double t_d = perturbations_sample(&ed->pt, ia, ik, iz, pt->sl.delta_m);
-      ed->pk[ia * ed->n_k + ik] = norm * t_ad * t_ad;
+      ed->pk[ia * ed->n_k + ik] = norm * t2;
       ed->dpk[ia * ed->n_k + ik] = 2. * norm * t_ad * t_d;
     }
   }

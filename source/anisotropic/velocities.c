@@ -85,6 +85,9 @@ static int init_tables(struct velocities *vel, const struct background *ba, cons
     VF_TRY(err, angle_modes_find(am, vel->gamma_k[ia], &pt, &sp, &i_pt, err));
     VF_CHECK(err, pt->n_k == vel->n_k && pt->k[0] == pt0->k[0] && pt->k[pt->n_k - 1] == pt0->k[pt0->n_k - 1],
              "velocities: the angles have different mode grids");
+    VF_CHECK(err, pt->n_comp == 1,
+             "velocities: the relative velocity of one initial state, not of a partly correlated isocurvature mode "
+             "(|c_ad_vfi| < 1)");
     for (int iz = 0; iz < vel->n_z; iz++) {
       size_t row = ((size_t)iz * vel->n_angles + ia) * vel->n_k;
       VF_TRY(err, fill_row(ba, pt, i_pt, vel->z[iz], vel->v_rel + row, err));

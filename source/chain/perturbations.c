@@ -238,17 +238,28 @@ static int read_ic(struct perturbations *pt, struct ini *ini, vf_err *err) {
   return VF_OK;
 }
 
-/* every isocurvature mode of `ic` is a species' of this run */
-static int check_ic(const struct perturbations *pt, const struct background *ba, vf_err *err) {
+/* every isocurvature mode of `ic` is a species' of this run; n_comp: 2 when one of them is partly correlated with
+ * the adiabatic mode (its uncorrelated weight is not zero: the weights' split does not depend on k) */
+static int check_ic(struct perturbations *pt, const struct background *ba, vf_err *err) {
+  int n_unc = 0;
   for (int i = 0; i < pt->n_ic_iso; i++) {
     int found = 0;
     for (int s = 0; s < ba->n_species; s++) {
       const struct species_pt *spt = ba->type[s]->pt;
-      found |= spt != NULL && spt->iso_name != NULL && strcasecmp(spt->iso_name, pt->ic_iso[i]) == 0;
+      if (spt == NULL || spt->iso_name == NULL || strcasecmp(spt->iso_name, pt->ic_iso[i]) != 0) continue;
+      found = 1;
+      double correlated, uncorrelated;
+      spt->iso_weights(ba, s, 1., pt->ic_ad, &correlated, &uncorrelated);
+      n_unc += uncorrelated != 0;
     }
     VF_CHECK(err, found, "ic: '%s' is no species' isocurvature mode in this run (vfi: a vector field's, with Omega_vf > 0)",
              pt->ic_iso[i]);
   }
+  VF_CHECK(err, n_unc <= 1, "ic: %d isocurvature modes partly correlated with ad: one at most", n_unc);
+  pt->n_comp = pt->tensor ? 1 : 1 + n_unc;
+  VF_CHECK(err, pt->n_comp == 1 || !(pt->output & (PT_OUT_MTK | PT_OUT_VTK)),
+           "output mTk, vTk: the transfer functions of one initial state, not of a partly correlated isocurvature "
+           "mode (|c_ad_vfi| < 1: two uncorrelated components)");
   return VF_OK;
 }
 
@@ -773,11 +784,11 @@ static int init_modes(struct perturbations *pt, const struct background *ba, con
   if (!pt->tensor) VF_TRY(err, build_samples(pt, ba, err));
   if (pt->output & PT_OUT_CL) {
     VF_TRY(err, build_source_times(pt, ba, th, err));
-    VF_ALLOC(err, pt->sources, (size_t)pt->n_angles * pt->n_k * pt->n_tau_src * PT_N_SRC);
+    VF_ALLOC(err, pt->sources, (size_t)pt->n_comp * pt->n_angles * pt->n_k * pt->n_tau_src * PT_N_SRC);
   }
   VF_TRY(err, merge_output_times(pt, err));
   VF_TRY(err, alloc_histories(pt, err));
-  if (!pt->tensor) VF_ALLOC(err, pt->samples, (size_t)pt->n_angles * pt->n_k * pt->n_z * pt->sl.n);
+  if (!pt->tensor) VF_ALLOC(err, pt->samples, (size_t)pt->n_comp * pt->n_angles * pt->n_k * pt->n_z * pt->sl.n);
 
   int n_modes = pt->n_angles * pt->n_k, status = VF_OK, stride = mode_stride(n_modes);
   struct progress pg;

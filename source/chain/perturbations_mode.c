@@ -53,7 +53,7 @@ int pt_workspace_alloc(const struct perturbations *pt, struct pt_mode_workspace 
   VF_ALLOC(err, w->ya, n);
   VF_ALLOC(err, w->atol, n);
   VF_ALLOC(err, w->y_out, (size_t)pt->n_out * n);
-  if (pt->n_ic_iso > 0) VF_ALLOC(err, w->acc, mode_slice_size(pt, 0) + mode_slice_size(pt, 1));
+  if (pt->n_ic_iso > 0) VF_ALLOC(err, w->acc, (size_t)pt->n_comp * (mode_slice_size(pt, 0) + mode_slice_size(pt, 1)));
   w->drv = ode_driver_alloc(&ode_ndf15, n, err);
   VF_CHECK(err, w->drv != NULL, "cannot allocate the stiff integrator for %d variables", n);
   w->drv_ex = ode_driver_alloc(&ode_dopri5, n, err);
@@ -643,37 +643,44 @@ static int solve_one(struct perturbations *pt, const struct background *ba, cons
   return VF_OK;
 }
 
-/* The weight of the unit isocurvature mode i in the mode's transfers: its amplitude per unit R, times the correlation
- * with R when the adiabatic mode is there (species_pt.iso_weight). */
-static double iso_weight(const struct perturbations *pt, const struct background *ba, int i, double k) {
+/* The weights of the unit isocurvature mode i in the mode's components (species_pt.iso_weights). */
+static void iso_weights(const struct perturbations *pt, const struct background *ba, int i, double k, double *weight) {
   for (int s = 0; s < ba->n_species; s++) {
     const struct species_pt *spt = ba->type[s]->pt;
     if (spt != NULL && spt->iso_name != NULL && strcasecmp(spt->iso_name, pt->ic_iso[i]) == 0)
-      return spt->iso_weight(ba, s, k, pt->ic_ad);
+      spt->iso_weights(ba, s, k, pt->ic_ad, &weight[0], &weight[1]);
   }
-  return NAN; /* perturbations_init checked every name (check_ic) */
 }
 
 /* CLASS's way with isocurvature modes: each initial mode is integrated with unit amplitude (the steps the error
- * control takes do not depend on the primordial amplitudes), and the mode's samples and sources are their sum
- * weighted by the amplitudes: T = T_ad + c_i s_i(k) T_i (everything stored is linear in the initial state). The
- * history is the first mode of the list's, at unit amplitude. */
+ * control takes do not depend on the primordial amplitudes), and the mode's samples and sources are their sums
+ * weighted by the amplitudes (everything stored is linear in the initial state): T_0 = T_ad + c_i s_i(k) T_i and,
+ * with a partly correlated mode, T_1 = sqrt(1 - c_i^2) s_i(k) T_i. The history is the first mode of the list's, at
+ * unit amplitude. */
 int pt_mode_solve(struct perturbations *pt, const struct background *ba, const struct thermodynamics *th,
                   struct pt_mode_workspace *w, int ia, int ik, struct pt_history *hist, vf_err *err) {
   w->ic_mode = 0;
   if (pt->n_ic_iso == 0) return solve_one(pt, ba, th, w, ia, ik, hist, err);
-  double *slice[2] = {pt->samples != NULL ? pt->samples + ((size_t)ia * pt->n_k + ik) * pt->n_z * pt->sl.n : NULL,
-                      pt->sources != NULL ? pt->sources + ((size_t)ia * pt->n_k + ik) * pt->n_tau_src * PT_N_SRC : NULL};
-  size_t n[2] = {mode_slice_size(pt, 0), mode_slice_size(pt, 1)};
-  double *acc[2] = {w->acc, w->acc + n[0]};
+  const size_t n[2] = {mode_slice_size(pt, 0), mode_slice_size(pt, 1)};
+  double *slice[2][2], *acc[2][2]; /* [component][samples, sources] */
+  for (int c = 0; c < pt->n_comp; c++) {
+    const size_t m = (size_t)c * pt->n_angles * pt->n_k + (size_t)ia * pt->n_k + ik;
+    slice[c][0] = pt->samples != NULL ? pt->samples + m * n[0] : NULL;
+    slice[c][1] = pt->sources != NULL ? pt->sources + m * n[1] : NULL;
+    acc[c][0] = w->acc + c * (n[0] + n[1]);
+    acc[c][1] = acc[c][0] + n[0];
+  }
   for (int j = pt->ic_ad ? 0 : 1, first = 1; j <= pt->n_ic_iso; j++, first = 0) {
     w->ic_mode = j;
     VF_TRY(err, solve_one(pt, ba, th, w, ia, ik, first ? hist : NULL, err));
-    double weight = j == 0 ? 1. : iso_weight(pt, ba, j - 1, pt->k[ik]);
-    for (int b = 0; b < 2; b++)
-      for (size_t i = 0; i < n[b]; i++) acc[b][i] = (first ? 0. : acc[b][i]) + weight * slice[b][i];
+    double weight[2] = {1., 0.};
+    if (j > 0) iso_weights(pt, ba, j - 1, pt->k[ik], weight);
+    for (int c = 0; c < pt->n_comp; c++)
+      for (int b = 0; b < 2; b++)
+        for (size_t i = 0; i < n[b]; i++) acc[c][b][i] = (first ? 0. : acc[c][b][i]) + weight[c] * slice[0][b][i];
   }
-  for (int b = 0; b < 2; b++)
-    if (n[b] > 0) memcpy(slice[b], acc[b], n[b] * sizeof(double));
+  for (int c = 0; c < pt->n_comp; c++)
+    for (int b = 0; b < 2; b++)
+      if (n[b] > 0) memcpy(slice[c][b], acc[c][b], n[b] * sizeof(double));
   return VF_OK;
 }

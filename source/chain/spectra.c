@@ -77,11 +77,12 @@ static int fill_table(struct spectra *sp, const struct perturbations *pt, const 
       int iz_pt = sp->n_z - 1 - iz;
       for (int ik = 0; ik < sp->n_k; ik++) {
         double k = pt->k[ik];
-        double delta = perturbations_sample(pt, ia, ik, iz_pt, j);
+        double delta = perturbations_sample(pt, ia, ik, iz_pt, j), delta2 = delta * delta;
         VF_CHECK(err, delta != 0 && isfinite(delta), "spectra: delta_%s = %g at k = %g 1/Mpc, z = %g",
                  j == pt->sl.delta_m ? "m" : "cb", delta, k, pt->z[iz_pt]);
-        /* P(k) = (2 pi^2 / k^3) P_R(k) |delta_m / R|^2 */
-        row[ik] = log(2. * VF_PI * VF_PI / (k * k * k) * primordial_spectrum(pm, k) * delta * delta);
+        for (int ic = 1; ic < pt->n_comp; ic++) delta2 += pow(perturbations_sample_comp(pt, ic, ia, ik, iz_pt, j), 2);
+        /* P(k) = (2 pi^2 / k^3) P_R(k) |delta_m / R|^2, summed over the uncorrelated components */
+        row[ik] = log(2. * VF_PI * VF_PI / (k * k * k) * primordial_spectrum(pm, k) * delta2);
       }
       double *d2 = row_of(sp, d2_table, ia, iz);
       VF_TRY(err, spline_init1(sp->ln_k, row, sp->n_k, SPLINE_NOT_A_KNOT, d2, err));

@@ -339,3 +339,36 @@ int harmonic_couplings(const struct harmonic *hr_settings, const struct backgrou
   }
   return status;
 }
+
+static void add_component(struct harmonic *hr, double *I[HC_N][HC_N_DL], const struct harmonic *h,
+                          double *J[HC_N][HC_N_DL], int l_top) {
+  for (int c = 0; c < CL_N; c++)
+    if (hr->has[c] && h->has[c])
+      for (int l = 0; l <= hr->l_max_pp && l <= h->l_max_pp; l++) hr->cl[c][l] += h->cl[c][l];
+  for (int p = 0; I != NULL && p < HC_N; p++)
+    for (int d = 0; d < HC_N_DL; d++)
+      if (I[p][d] != NULL && J[p][d] != NULL)
+        for (int l = 0; l <= l_top; l++) I[p][d][l] += J[p][d][l];
+}
+
+int harmonic_add_components(struct harmonic *hr, double *I[HC_N][HC_N_DL], const struct harmonic *hr_settings,
+                            const struct transfer *tr_settings, const struct background *ba,
+                            const struct thermodynamics *th, const struct perturbations *pt, int ia,
+                            const struct primordial *pm, int l_top, vf_err *err) {
+  for (int ic = 1; ic < pt->n_comp; ic++) {
+    const struct perturbations view = perturbations_component(pt, ic);
+    struct transfer tr = *tr_settings;
+    VF_TRY(err, transfer_init(&tr, ba, th, &view, ia, err));
+    struct harmonic h = *hr_settings;
+    double *J[HC_N][HC_N_DL] = {{NULL}};
+    int status = harmonic_init(&h, ba, th, &view, &tr, pm, view.l_max_sources_phi, err);
+    if (status == VF_OK && I != NULL) status = harmonic_couplings(hr_settings, ba, th, &view, &tr, pm, l_top, J, err);
+    transfer_free(&tr);
+    if (status == VF_OK) add_component(hr, I, &h, J, l_top);
+    harmonic_free(&h);
+    for (int p = 0; p < HC_N; p++)
+      for (int d = 0; d < HC_N_DL; d++) free(J[p][d]);
+    VF_TRY(err, status);
+  }
+  return VF_OK;
+}

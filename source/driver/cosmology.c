@@ -222,8 +222,12 @@ int cosmology_compute(struct cosmology *c, vf_err *err) {
     } else {
       c->stage = STAGE_TRANSFER;
       if (c->pt.has_scalars) {
+        const struct transfer tr_settings = c->tr;
+        const struct harmonic hr_settings = c->hr;
         VF_TRY(err, transfer_init(&c->tr, &c->ba, &c->th, &c->pt, 0, err));
         VF_TRY(err, harmonic_init(&c->hr, &c->ba, &c->th, &c->pt, &c->tr, &c->pm, c->pt.l_max_sources_phi, err));
+        VF_TRY(err, harmonic_add_components(&c->hr, NULL, &hr_settings, &tr_settings, &c->ba, &c->th, &c->pt, 0, &c->pm,
+                                            0, err));
       }
       c->stage = STAGE_HARMONIC;
       if (tensor_cl) {

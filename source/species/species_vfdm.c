@@ -819,10 +819,11 @@ static int vfdm_pt_iso_initial(const struct pt_mode *m, int is, double *v, vf_er
   return VF_OK;
 }
 
-/* species_pt.iso_weight: S(k)/R(k), times c_ad_vfi with the adiabatic mode (vfdm_iso.h) */
-static double vfdm_pt_iso_weight(const struct background *ba, int is, double k, int with_adiabatic) {
+/* species_pt.iso_weights: S(k)/R(k) split by c_ad_vfi with the adiabatic mode (vfdm_iso.h) */
+static void vfdm_pt_iso_weights(const struct background *ba, int is, double k, int with_adiabatic, double *correlated,
+                                double *uncorrelated) {
   const struct vfdm *self = ba->data[is];
-  return vfdm_iso_weight(&self->iso, k, with_adiabatic);
+  vfdm_iso_weights(&self->iso, k, with_adiabatic, correlated, uncorrelated);
 }
 
 /* (rho_A + P_A) theta_A / (rho_A aH kappa) without its eta terms, from the state's form u */
@@ -974,7 +975,7 @@ static const struct species_pt vfdm_pt = {
     .approx_time = vfdm_pt_approx_time,
     .iso_name = "vfi",
     .iso_initial = vfdm_pt_iso_initial,
-    .iso_weight = vfdm_pt_iso_weight,
+    .iso_weights = vfdm_pt_iso_weights,
     .epoch_derivative = vfdm_pt_epoch_derivative,
 };
 

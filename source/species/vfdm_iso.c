@@ -37,11 +37,9 @@ int vfdm_iso_read(struct ini *ini, struct vfdm_iso *iso, int is_frw, vf_err *err
   VF_CHECK(err, isfinite(iso->f) && isfinite(iso->dn) && fabs(iso->dn) < 4, "%s, %s: f_vfi = %g, dn_vfi = %g (|dn_vfi| < 4)",
            ini_where(ini, "f_vfi", where, sizeof where), keys[1], iso->f, iso->dn);
   if (iso->with_ad) {
-    VF_CHECK(err, found[2], "%s: ic = ad, vfi needs c_ad_vfi, 1 (correlated) or -1 (anticorrelated)",
+    VF_CHECK(err, found[2], "%s: ic = ad, vfi needs c_ad_vfi, from -1 (anticorrelated) to 1 (correlated)",
              ini_where(ini, "ic", where, sizeof where));
-    VF_CHECK(err, fabs(iso->c_ad) == 1.,
-             "%s: %g: only 1 or -1 in one run; for |c| < 1 sum two runs, P = P[ic = ad, vfi with c_ad_vfi = sign(c) "
-             "and f_vfi |c|] + (1 - c^2) P[ic = vfi] (the C_l likewise, unlensed)",
+    VF_CHECK(err, fabs(iso->c_ad) <= 1., "%s: %g: a correlation, |c_ad_vfi| <= 1",
              ini_where(ini, "c_ad_vfi", where, sizeof where), iso->c_ad);
   } else if (found[2]) {
     ini_note(ini, "%s: no effect with ic = vfi alone (no adiabatic mode to correlate with)",
@@ -50,8 +48,10 @@ int vfdm_iso_read(struct ini *ini, struct vfdm_iso *iso, int is_frw, vf_err *err
   return VF_OK;
 }
 
-double vfdm_iso_weight(const struct vfdm_iso *iso, double k, int with_ad) {
-  return iso->f * pow(k / iso->k_pivot, 0.5 * iso->dn) * (with_ad ? iso->c_ad : 1.);
+void vfdm_iso_weights(const struct vfdm_iso *iso, double k, int with_ad, double *correlated, double *uncorrelated) {
+  double s = iso->f * pow(k / iso->k_pivot, 0.5 * iso->dn);
+  *correlated = with_ad ? iso->c_ad * s : s;
+  *uncorrelated = with_ad ? sqrt(1. - iso->c_ad * iso->c_ad) * s : 0.;
 }
 
 void vfdm_iso_unit_state(double a_over_aosc, double kappa, double y, double theta, double *d_L0, double *d_L1) {
