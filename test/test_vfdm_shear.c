@@ -52,14 +52,11 @@ static void light_field_agrees(void) {
     }
   printf("1e-18 eV: max |P_exact/P_first - 1| = %.2e; sigma_A/H_0 %.6e / %.6e; Omega_sigma(1 MeV) %.6e / %.6e\n", worst,
          exact.sq.sigma_over_H_0, first.sq.sigma_over_H_0, omega_sigma_1MeV(&exact), omega_sigma_1MeV(&first));
-  /* Not the issue's 1e-6: measured 1.03e-6 with the paper's attractor start, 2.5e-6 with the frozen-mode
-   * start (vfdm_frozen.h), 3.26e-6 after RECFAST's He I channels took CLASS's thresholds, 1.42e-5 with
-   * tol_thermo_integration = 1e-7 (was 1e-6). A scatter in k of both signs, not a trend: at the modes
-   * themselves the two runs agree to ~1e-8 but for isolated modes (8e-5 at k = 0.088/Mpc), where the
-   * backgrounds' ~1e-9 difference moves a switch of the mode's integration; with test/data/field_hp.pre
-   * the same comparison gives 1e-7 typically and 4.8e-6 at worst. The bound guards against a
-   * regression beyond that scatter. */
-  CHECK(worst < 2e-5, "1e-18 eV: P(k) exact against first %.2e", worst);
+  /* The issue's 1e-6: measured 8.0e-8. It was 1.42e-5, a scatter in k at isolated modes (8e-5 at k = 0.088/Mpc):
+   * not a switch of the mode's integration (the switch times moved by 1e-9 with the backgrounds) but the stiff
+   * stepper's Newton iteration, stopped at half the error test (MATLAB's ode15s): a changed iteration count moved
+   * the step sequence, so the result by the global error. tol_perturbations_newton = 1e-2 now (test_smoothness). */
+  CHECK(worst < 1e-6, "1e-18 eV: P(k) exact against first %.2e", worst);
   CHECK_REL(exact.sq.sigma_over_H_0, first.sq.sigma_over_H_0, 1e-6, "1e-18 eV: sigma_A/H today");
   /* At 1 MeV the field has not yet oscillated (a_osc ~ 1e-9): the drain (8 Omega_A ~ 4e-5 per e-fold over
    * ~2 e-folds, twice in Omega_sigma ∝ Omega_A^2) is 2.4e-4 here, physics and not noise. */
