@@ -4,9 +4,10 @@
  * 1e-25 eV, gamma_k = 0 and pi/2:
  *   1. P(k, z = 0) where P/P_LCDM >= 0.1 (k = 1e-4 ... 1 h/Mpc): at most 1e-4 (before the field started with its
  *      mode, 0.5 left 4.2e-4 at 1e-26 eV, gamma_k = 0);
- *   2. at 1e-26 eV (the largest residues), the per-angle C_l, TT, EE and phiphi, 2 <= l <= 2500: 1e-4 for TT and
- *      EE; phiphi at gamma_k = pi/2 moves by 1.1e-4 at l ~ 2490 (0.5) and 1.0e-4 (0.005), the issue's 1e-4 is
- *      not met there and the bound is 1.5e-4 (before: 2.0e-4 TT, 5.8e-4 phiphi at gamma_k = 0). */
+ *   2. at 1e-26 eV (the largest residues), the per-angle C_l, TT, EE and phiphi, 2 <= l <= 2500: 1e-4 (the
+ *      largest: EE 8.0e-5 at gamma_k = 0, phiphi 4.3e-5 at pi/2; phiphi at pi/2 was 1.14e-4 while the stiff
+ *      stepper's Newton iteration stopped at half the error test, tol_perturbations_newton; before the field
+ *      started with its mode: 2.0e-4 TT, 5.8e-4 phiphi at gamma_k = 0). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -101,8 +102,7 @@ static void cl(const char *mass) {
           }
           printf("m = %s eV, gamma_k = %s, start %s: C_l %s moves by %.2e (l = %d)\n", mass, angle[g], starts[s], name[j],
                  worst, l_worst);
-          double bound = which[j] == CL_PP && g == 1 ? 1.5e-4 : 1e-4;
-          CHECK(worst <= bound, "C_l %s, m = %s, gamma_k = %s, start %s: %.3g (l = %d)", name[j], mass, angle[g], starts[s],
+          CHECK(worst <= 1e-4, "C_l %s, m = %s, gamma_k = %s, start %s: %.3g (l = %d)", name[j], mass, angle[g], starts[s],
                 worst, l_worst);
         }
   for (int s = 0; s < 3; s++) chain_free(&r[s]);
