@@ -146,7 +146,7 @@ struct species_pt {
   /* The name of the species' own initial mode in the `ic` list (CLASS's spirit: cdi, ...), e.g. "vfi". */
   const char *iso_name;
   /* Sets that mode at m->tau in the species' variables y (zeros; the other species and the metric start at zero)
-   * with unit amplitude: the stage integrates it alone and weights its transfers by iso_weight (CLASS's way). */
+   * with unit amplitude: the stage integrates it alone and weights its transfers by iso_weights (CLASS's way). */
   int (*iso_initial)(const struct pt_mode *m, int is, double *y, vf_err *err);
   /* Its weights at mode k (1/Mpc), from the species' own keys: the mode's amplitude per unit R of the primordial
    * spectrum is split into the part correlated with R (times the correlation c when with_adiabatic; all of it
