@@ -18,11 +18,11 @@ import time
 CASES = ["lcdm", "lcdm-nu", "vfdm3", "vfdm-light", "sfdm", "lcdm-cl", "lcdm-cl5000", "vfdm-cl", "w0wa-cl",
          "lcdm-nu-linear", "lcdm-nu-hmcode", "lcdm-nu-halofit", "lcdm-cl-t", "lcdm-t"]
 # CLASS v3.3.4 on this machine kind for the lcdm-cl input (../shared/reference/README.md), wall s
-CLASS_LCDM_CL_WALL = 1.99
-# CLASS v3.3.4 for the w0wa-cl input (with recombination = RECFAST), wall s: not a quiet run but
-# estimated, 1.99 s times its CPU time over that of the lcdm-cl input, 1.03, measured alternating three
-# runs of each on the loaded machine (3.45 / 3.36 CPU s). Issue 27's target is at most 0.7 x.
-CLASS_W0WA_CL_WALL = 2.05
+# (its default HyRec, as ours): quiet, 2026-12-23; the README's 1.99 s was another day's
+CLASS_LCDM_CL_WALL = 1.78
+# CLASS v3.3.4 for the w0wa-cl input (its default HyRec, as ours), wall s: best of 3, quiet
+# (2026-12-23). Issue 27's target is at most 0.7 x.
+CLASS_W0WA_CL_WALL = 1.83
 # CLASS v3.3.4 for the lcdm-cl5000 input (l_max_scalars = 5000), best of 3, wall s: measured on this
 # machine kind under a load of ~25 (doc/validation.md), not quiet: the ratio is what it shows
 CLASS_LCDM_CL5000_WALL = 23.32
@@ -88,7 +88,7 @@ def ratio_lines(best):
     if "lcdm-cl" in best:
         print("lcdm-cl / CLASS v3.3.4 (%.2f s) wall: %.2f" % (CLASS_LCDM_CL_WALL, best["lcdm-cl"] / CLASS_LCDM_CL_WALL))
     if "w0wa-cl" in best:
-        print("w0wa-cl / CLASS v3.3.4 (%.2f s, estimated) wall: %.2f" % (CLASS_W0WA_CL_WALL,
+        print("w0wa-cl / CLASS v3.3.4 (%.2f s) wall: %.2f" % (CLASS_W0WA_CL_WALL,
                                                                       best["w0wa-cl"] / CLASS_W0WA_CL_WALL))
     if "lcdm-cl5000" in best:
         print("lcdm-cl5000 / CLASS v3.3.4 (%.2f s, loaded) wall: %.2f" % (CLASS_LCDM_CL5000_WALL,

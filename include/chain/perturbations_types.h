@@ -123,6 +123,7 @@ struct perturbations {
   double k_max_nonlinear;           /* 1/Mpc, set by the non-linear stage's reader (0: none): the P(k) modes
                                        reach at least this, as CLASS's nonlinear_min_k_max */
   double z_max_nonlinear;           /* the same: sample redshifts up to here too (the lensing correction) */
+  double k_max_lensing_nonlinear;   /* h/Mpc, the same: the lensing potential's modes reach this (0: none) */
   double k_max_file;                /* 1/Mpc, set by init: the pk and tk files stop at this mode (the modes
                                        a run without k_max_nonlinear has) */
   int l_max_cl;                     /* l_max_scalars */

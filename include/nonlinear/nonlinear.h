@@ -33,6 +33,7 @@ struct nonlinear {
   struct hmcode_params hm;
   double min_k_max;       /* nonlinear_min_k_max (halofit_min_k_max, hmcode_min_k_max): 1/Mpc */
   double lensing_z_max;   /* nonlinear_lensing_z_max: samples up to here for the lensing correction */
+  double lensing_k_max;   /* nonlinear_lensing_k_max (h/Mpc): the lensing potential's modes reach this */
   int verbose;            /* nonlinear_verbose */
   /* results */
   int n_k, n_z, n_angles, has_cb;
@@ -54,9 +55,9 @@ struct nonlinear {
 
 /* Reads non_linear (CLASS's `non linear`), hmcode_version, feedback model, eta_0, c_min,
  * log10T_heat_hmcode, z_infinity, pk_eq, nonlinear_min_k_max, halofit_min_k_max, hmcode_min_k_max,
- * the halofit precision keys, nonlinear_lensing_z_max and nonlinear_verbose; with a method, raises
- * the modes' reach (pt->k_max_nonlinear) and, for the lensing potential, the sample redshifts'
- * (pt->z_max_nonlinear, with output lCl). */
+ * the halofit precision keys, nonlinear_lensing_z_max, nonlinear_lensing_k_max and nonlinear_verbose;
+ * with a method, raises the modes' reach (pt->k_max_nonlinear) and, for the lensing potential, the
+ * sample redshifts' and its modes' (pt->z_max_nonlinear, pt->k_max_lensing_nonlinear, with output lCl). */
 int nonlinear_read(struct nonlinear *nl, struct ini *ini, struct perturbations *pt, vf_err *err);
 int nonlinear_init(struct nonlinear *nl, const struct background *ba, const struct perturbations *pt,
                    const struct primordial *pm, const struct spectra *sp, vf_err *err);

@@ -467,7 +467,9 @@ static int build_k_list(struct perturbations *pt, const struct background *ba, c
   int l_src_phi = pt->l_max_sources_phi > 0 ? pt->l_max_sources_phi : l_src;
   double dk_lin = pr->cmb_k_step_rs * 2. * VF_PI / th->rs_star;
   double k_max_t = perturbations_k_max_tp(pt);
-  double k_max_l = (pt->output & PT_OUT_LCL) ? fmax(k_max_t, pr->cmb_k_max_lensing_over_l_max * l_src_phi / 1000.) : k_max_t;
+  double k_max_l = (pt->output & PT_OUT_LCL) ? fmax(k_max_t, fmax(pr->cmb_k_max_lensing_over_l_max * l_src_phi / 1000.,
+                                                                  pt->k_max_lensing_nonlinear * ba->h))
+                                             : k_max_t;
   /* count first, then fill; the files show the modes a run without the non-linear stage has (up to
    * k_max_file), the non-linear stage's P_lin reaches k_max_nonlinear (beyond it, as P_k_max, by
    * k_max_over_k_pk_max) */

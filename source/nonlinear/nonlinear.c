@@ -101,8 +101,13 @@ static int read_precision(struct nonlinear *nl, struct ini *ini, vf_err *err) {
       {"halofit_tol_sigma", &nl->hf.tol_sigma, 1e-12, 1e-2},
       {"halofit_min_k_nonlinear", &nl->hf.min_k_nonlinear, 1e-7, 1e-1},
       {"nonlinear_lensing_z_max", &nl->lensing_z_max, 0., 100.},
+      {"nonlinear_lensing_k_max", &nl->lensing_k_max, 0., 100.},
   };
   nl->lensing_z_max = 10.;
+  /* HMcode-2020's calibration limit (Mead et al. 2021). The non-linear phiphi takes modes far beyond
+   * the linear one's: at L = 2000, k > 2.5/Mpc (where CLASS's Limber integral stops) adds 1.5 %, k >
+   * 10 h/Mpc another 0.3 %, of a halo model no longer calibrated there (explanatory.ini). */
+  nl->lensing_k_max = 10.;
   for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
     VF_TRY(err, ini_get_double(ini, keys[i].key, keys[i].v, NULL, err));
     VF_CHECK(err, *keys[i].v >= keys[i].lo && *keys[i].v <= keys[i].hi, "%s: %g must be in [%g, %g]",
@@ -139,7 +144,7 @@ int nonlinear_read(struct nonlinear *nl, struct ini *ini, struct perturbations *
   if (pk_eq)
     ini_note(ini, "%s: pk_eq changes nothing here: it maps a w0-wa dark-energy fluid, which this run does not "
              "have (CLASS ignores it too then)", ini_where(ini, "pk_eq", where, sizeof where));
-  pt->k_max_nonlinear = pt->z_max_nonlinear = 0;
+  pt->k_max_nonlinear = pt->z_max_nonlinear = pt->k_max_lensing_nonlinear = 0;
   /* the keys of the methods not selected: read (CLASS reads them only for their method), noted */
   static const char *const hmcode_keys[] = {"hmcode_version", "HMcode_version", "hmcode version", "feedback model",
                                             "feedback_model", "eta_0", "c_min", "log10T_heat_hmcode", "z_infinity",
@@ -155,7 +160,7 @@ int nonlinear_read(struct nonlinear *nl, struct ini *ini, struct perturbations *
            "%s: a non-linear P(k) serves output mPk and the lensed C_l (lCl): add one of them to 'output'",
            ini_where(ini, ini_lookup(ini, "non_linear") ? "non_linear" : "non linear", where, sizeof where));
   pt->k_max_nonlinear = nl->min_k_max;
-  if (pt->output & PT_OUT_LCL) pt->z_max_nonlinear = nl->lensing_z_max;
+  if (pt->output & PT_OUT_LCL) pt->z_max_nonlinear = nl->lensing_z_max, pt->k_max_lensing_nonlinear = nl->lensing_k_max;
   return VF_OK;
 }
 
