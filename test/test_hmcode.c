@@ -4,8 +4,9 @@
  * lcdm_nl_pkrefv3_z<i>_pk.dat is CLASS's linear P at z = 0, 0.5, 1, 2, 3 (i = 1..5) with
  * pk_ref_v3.pre for the base cosmology below, lcdm_nl_<method>_pkrefv3_z<i>_pk_nl.dat CLASS's
  * non-linear P of the same run; camb_nl_linear_pk_z<z>.dat and camb_nl_<method>_pk_z<z>.dat the same
- * from CAMB (accuracy_boost 3). Each method gets the code's own linear P and is compared with the
- * same code's non-linear P on 1e-3 <= k <= 10 h/Mpc. */
+ * from CAMB (accuracy_boost 3); camb_w_* the same from CAMB for the w0-wa cosmology of run_other
+ * (made here, the README). Each method gets the code's own linear P and is compared with the same
+ * code's non-linear P on 1e-3 <= k <= 10 h/Mpc. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -133,6 +134,36 @@ static void run_nu(int version, double tol_rms, double tol_max) {
   hmcode_free(&hm);
 }
 
+/* CLASS's HMcode-2016 dark-energy factor (its external/HMcode/hmcode.c, hmcode_growint): g of the
+ * growth-index approximation, ln g(a) = -int_a^1 Omega_m(a')^gamma da'/a' with gamma = 0.55 +
+ * 0.05 (1 + w0) (w0 > -1) or 0.55 + 0.02 (1 + w0) (w0 < -1), for the cosmology and for w = -1, at
+ * z = 10, [g_w / g_LCDM]^1.5. Written here from that description to show that it alone makes the
+ * difference between CLASS and us (and CAMB), which take g_w from the growth equation. */
+struct growint_ctx {
+  const struct hmcode_cosmo *co;
+  double w0, wa, gamma;
+};
+static int growint_integrand(double a, void *params, double *fx, vf_err *err) {
+  (void)err;
+  const struct growint_ctx *c = params;
+  double X = pow(a, -3 * (1 + c->w0 + c->wa)) * exp(-3 * c->wa * (1 - a));
+  double m = c->co->Omega_m / (a * a * a);
+  *fx = -pow(m / (m + c->co->Omega_k / (a * a) + c->co->Omega_de * X), c->gamma) / a;
+  return VF_OK;
+}
+static double growint(const struct hmcode_cosmo *co, double w0, double wa, double a) {
+  struct growint_ctx c = {co, w0, wa, w0 == -1 ? 0.55 : 0.55 + (w0 < -1 ? 0.02 : 0.05) * (1 + w0)};
+  double r = 0;
+  vf_err err;
+  CHECK(quad_adaptive(growint_integrand, &c, a, 1.0, 0, 1e-12, 0, &r, NULL, &err) == VF_OK,
+        "growint: %s", err.msg);
+  return exp(r);
+}
+static double class_dolag_2016(const struct hmcode_cosmo *co) {
+  const double a10 = 1.0 / 11.0;
+  return pow(growint(co, co->w0, co->wa, a10) / growint(co, -1, 0, a10), 1.5);
+}
+
 /* Cosmologies the code was not tuned on, CLASS v3.3.4 at default precision with
  * perturbations_sampling_stepsize = 0.01 (which removes CLASS's own time-interpolation error of
  * P_nl, the reference README): w_ = w0 = -0.9, wa = -0.2 fluid dark energy, h = 0.70, omega_b =
@@ -140,7 +171,7 @@ static void run_nu(int version, double tol_rms, double tol_max) {
  * omega_b = 0.022, omega_cdm = 0.135, n_s = 0.94 (nu15_hmcode2020.ini); hmcode_version per method,
  * log10T_heat_hmcode = 7.7. */
 static void run_other(const char *name, struct hmcode_cosmo co, double log10T, int version,
-                      double tol_rms, double tol_max) {
+                      int class_factor, double tol_rms, double tol_max) {
   struct hmcode_params par = {.version = version, .log10_T_heat = log10T};
   hmcode_feedback_params(HMCODE_FB_EMU_DMONLY, &par.eta_0, &par.c_min);
   struct hmcode hm;
@@ -148,6 +179,12 @@ static void run_other(const char *name, struct hmcode_cosmo co, double log10T, i
   if (hmcode_init(&co, &par, NULL, &hm, &err) != VF_OK) {
     CHECK(0, "hmcode_init: %s", err.msg);
     return;
+  }
+  if (class_factor) {
+    double f = class_dolag_2016(&co);
+    printf("HMcode-2016 dark-energy factor of the concentrations: ours %.6f, CLASS's %.6f\n",
+           hm.dolag_2016, f);
+    hm.dolag_2016 = f;
   }
   const double h = co.h, h3 = h * h * h;
   static double kh[MAXN], p[MAXN], pc[MAXN], k[MAXN], pl[MAXN], pcl[MAXN], pnl[MAXN], pcnl[MAXN];
@@ -182,9 +219,14 @@ static void run_other(const char *name, struct hmcode_cosmo co, double log10T, i
   hmcode_free(&hm);
 }
 
-static void run_method(int version, int camb, double tol_rms, double tol_max) {
-  struct hmcode_cosmo co = lcdm(0);
-  struct hmcode_params par = {.version = version, .log10_T_heat = 8.0};
+/* Our P_nl from a code's own linear P against that code's P_nl: camb = NULL is CLASS's LCDM
+ * (lcdm_nl_pkrefv3_*), otherwise CAMB's files camb_<camb>_{linear,<method>}_pk_z<z>.dat for the
+ * cosmology co ("nl": the LCDM above, "w": the w0-wa one of run_other). class_factor puts CLASS's
+ * HMcode-2016 dark-energy factor in place of ours, and the check is then that this departs from
+ * CAMB by more than tol_max at some z (CLASS's approximation is not the authors' code). */
+static void run_method(const char *camb, struct hmcode_cosmo co, int version, int class_factor,
+                       double tol_rms, double tol_max) {
+  struct hmcode_params par = {.version = version, .log10_T_heat = camb && !strcmp(camb, "w") ? 7.7 : 8.0};
   hmcode_feedback_params(HMCODE_FB_EMU_DMONLY, &par.eta_0, &par.c_min);
   struct hmcode hm;
   vf_err err;
@@ -192,32 +234,46 @@ static void run_method(int version, int camb, double tol_rms, double tol_max) {
     CHECK(0, "hmcode_init: %s", err.msg);
     return;
   }
+  if (class_factor) hm.dolag_2016 = class_dolag_2016(&co);
+  const double h3 = co.h * co.h * co.h;
   static double kh[MAXN], p[MAXN], k[MAXN], pl[MAXN], pnl[MAXN], kr[MAXN], pr[MAXN];
+  double worst = 0;
   for (int iz = 0; iz < 5; iz++) {
     char path[256];
-    if (camb) snprintf(path, sizeof path, DATA "camb_nl_linear_pk_z%s.dat", zcamb[iz]);
+    if (camb) snprintf(path, sizeof path, DATA "camb_%s_linear_pk_z%s.dat", camb, zcamb[iz]);
     else snprintf(path, sizeof path, DATA "lcdm_nl_pkrefv3_z%d_pk.dat", iz + 1);
     int n = read_pk(path, kh, p);
+    CHECK(n > 10, "%s: no rows", path);
     for (int i = 0; i < n; i++) {
-      k[i] = kh[i] * H;
-      pl[i] = p[i] / (H * H * H);
+      k[i] = kh[i] * co.h;
+      pl[i] = p[i] / h3;
     }
     struct hmcode_info info;
     int st = hmcode_pk_nl(&hm, zs[iz], n, k, pl, NULL, pnl, NULL, &info, &err);
     CHECK(st == VF_OK, "hmcode_pk_nl: %s", err.msg);
     if (st != VF_OK) continue;
-    for (int i = 0; i < n; i++) pnl[i] *= H * H * H;
-    if (camb) snprintf(path, sizeof path, DATA "camb_nl_%s_pk_z%s.dat", names[version], zcamb[iz]);
+    for (int i = 0; i < n; i++) pnl[i] *= h3;
+    if (camb)
+      snprintf(path, sizeof path, DATA "camb_%s_%s_pk_z%s.dat", camb, names[version], zcamb[iz]);
     else snprintf(path, sizeof path, DATA "lcdm_nl_%s_pkrefv3_z%d_pk_nl.dat", names[version], iz + 1);
     int nr = read_pk(path, kr, pr);
+    CHECK(nr > 10, "%s: no rows", path);
     double rms, max, kmax = 0;
     compare(n, kh, pnl, nr, kr, pr, &rms, &max, &kmax);
-    printf("%-13s vs %-5s k >= %g, z = %-3g: rms %.4f %%, max %.4f %% at k = %.4g h/Mpc (sigma8 %.4f, "
-           "n_eff %.4f, delta_c %.5f, Delta_v %.2f)\n", names[version], camb ? "CAMB" : "CLASS",
-           k_lo, zs[iz], rms, max, kmax, info.sigma8, info.n_eff, info.delta_c, info.Delta_v);
-    CHECK(rms <= tol_rms && max <= tol_max, "%s vs %s at z = %g: rms %.4f %% (<= %g), max %.4f %% "
-          "(<= %g)", names[version], camb ? "CAMB" : "CLASS", zs[iz], rms, tol_rms, max, tol_max);
+    const char *code = camb ? (strcmp(camb, "w") ? "CAMB" : "CAMB w") : "CLASS";
+    printf("%-13s%s vs %-6s k >= %g, z = %-3g: rms %.4f %%, max %.4f %% at k = %.4g h/Mpc (sigma8 "
+           "%.4f, n_eff %.4f, delta_c %.5f, Delta_v %.2f)\n", names[version],
+           class_factor ? " (CLASS's DE factor)" : "", code, k_lo, zs[iz], rms, max, kmax,
+           info.sigma8, info.n_eff, info.delta_c, info.Delta_v);
+    worst = fmax(worst, max);
+    if (!class_factor)
+      CHECK(rms <= tol_rms && max <= tol_max, "%s vs %s at z = %g: rms %.4f %% (<= %g), max %.4f %% "
+            "(<= %g)", names[version], code, zs[iz], rms, tol_rms, max, tol_max);
   }
+  if (class_factor)
+    CHECK(worst > tol_max, "%s with CLASS's dark-energy factor is within %g %% of %s (worst %.4f %%): "
+          "the departure this test documents is gone", names[version], tol_max, camb ? "CAMB" : "CLASS",
+          worst);
   hmcode_free(&hm);
 }
 
@@ -374,16 +430,17 @@ int main(void) {
   test_nfw();
   test_mass_function();
   test_limits();
-  run_method(HMCODE_2016, 0, 0.05, 0.15);
-  run_method(HMCODE_2020, 0, 0.05, 0.15);
+  struct hmcode_cosmo lc = lcdm(0);
+  run_method(NULL, lc, HMCODE_2016, 0, 0.05, 0.15);
+  run_method(NULL, lc, HMCODE_2020, 0, 0.05, 0.15);
   /* CLASS leaves the one-halo terms of the feedback response undamped (as the reference set's
    * README found), so its P is 0.7 % low at k = 1e-3
    * h/Mpc, where the paper's and CAMB's response is 1; from k = 1 h/Mpc on the damping factor
    * differs from 1 by < 2e-5 and the two must agree. CAMB is the full-range reference below. */
   k_lo = 1.0;
-  run_method(HMCODE_2020_FEEDBACK, 0, 0.05, 0.15);
+  run_method(NULL, lc, HMCODE_2020_FEEDBACK, 0, 0.05, 0.15);
   k_lo = 1e-3;
-  for (int v = 0; v < 3; v++) run_method(v, 1, 0.1, 0.3);
+  for (int v = 0; v < 3; v++) run_method("nl", lc, v, 0, 0.05, 0.1);
   run_nu(HMCODE_2020, 0.05, 0.15);
   run_nu(HMCODE_2016, 0.05, 0.15);
 
@@ -391,16 +448,21 @@ int main(void) {
                            .w0 = -0.9, .wa = -0.2, .n_s = 0.97, .T_cmb = 2.7255};
   w.Omega_m = w.Omega_b + w.Omega_cdm;
   w.Omega_de = 1 - w.Omega_m;
-  run_other("w", w, 7.7, HMCODE_2020, 0.05, 0.15);
-  /* Not the issue's 0.15 %, and explained: HMcode-2016 in w0-wa dark energy is 0.19 % from CLASS at
-   * k = 8 h/Mpc, z = 0 and 0.5 (0.04 % rms), a z-independent offset of the concentrations. CLASS
-   * takes g_wCDM(z = 10) of the factor [g_wCDM / g_LCDM]^1.5 from the growth-index approximation
-   * (Omega_m^0.555 for this w0, its external/HMcode/hmcode.c), we and the authors' HMcode from the
-   * growth equation; with CLASS's approximation in place of ours the difference falls to 0.039 %
-   * max (measured once, not kept: the paper's growth stays). This bound records the measured value. */
-  run_other("w", w, 7.7, HMCODE_2016, 0.05, 0.20);
+  /* Against CAMB (its HMcode is the authors' own), fed CAMB's linear P of the same cosmology with
+   * PPF dark energy: 2016 0.069 % max (z = 0.5), 2020 0.088 % (z = 0), with feedback 0.088 %. */
+  for (int v = 0; v < 3; v++) run_method("w", w, v, 0, 0.05, 0.1);
+  /* CLASS departs from the paper and CAMB here. Its HMcode-2016 takes g_w(z = 10) of the factor
+   * [g_w / g_LCDM]^1.5 of the concentrations from the growth-index approximation (Omega_m^0.555
+   * for this w0, wa ignored), we and CAMB from the growth equation: 1.0190 against 1.0161. With
+   * CLASS's factor in place of ours we agree with CLASS to 0.039 % max (run_other below) and miss
+   * CAMB by 0.152 % (z = 0, k = 9.9 h/Mpc); with ours, 0.069 % from CAMB and 0.188 % from CLASS
+   * (k = 8 h/Mpc). CLASS's own P_nl/P_lin is 0.154 % from CAMB's at k = 8 h/Mpc (z = 0), where
+   * in LCDM the two agree to 0.050 %. */
+  run_method("w", w, HMCODE_2016, 1, 0.05, 0.1);
+  run_other("w", w, 7.7, HMCODE_2020, 0, 0.05, 0.15);
+  run_other("w", w, 7.7, HMCODE_2016, 1, 0.05, 0.15);
   k_lo = 1.0; /* CLASS's undamped response below (see above) */
-  run_other("w", w, 7.7, HMCODE_2020_FEEDBACK, 0.05, 0.15);
+  run_other("w", w, 7.7, HMCODE_2020_FEEDBACK, 0, 0.05, 0.15);
   k_lo = 1e-3;
   /* Omega_nu = omega_nu / h^2 with CLASS's omega_nu = m / 93.14 eV */
   struct hmcode_cosmo nu15 = {.h = 0.64, .Omega_b = 0.022 / 0.4096, .Omega_cdm = 0.135 / 0.4096,
@@ -408,13 +470,13 @@ int main(void) {
                               .T_cmb = 2.7255};
   nu15.Omega_m = nu15.Omega_b + nu15.Omega_cdm + nu15.Omega_nu;
   nu15.Omega_de = 1 - nu15.Omega_m;
-  run_other("nu15", nu15, 7.7, HMCODE_2020, 0.05, 0.15);
-  run_other("nu15", nu15, 7.7, HMCODE_2016, 0.05, 0.15);
+  run_other("nu15", nu15, 7.7, HMCODE_2020, 0, 0.05, 0.15);
+  run_other("nu15", nu15, 7.7, HMCODE_2016, 0, 0.05, 0.15);
   k_lo = 1.0; /* CLASS's undamped response below (see above) */
   /* nu15s_: the same input with perturbations_sampling_stepsize = 0.003 (at 0.01 CLASS's own spline
    * of P_nl in time still moves it by 0.03 % at z = 2, near the kink where f_* reaches Omega_b /
    * Omega_m) */
-  run_other("nu15s", nu15, 7.7, HMCODE_2020_FEEDBACK, 0.05, 0.15);
+  run_other("nu15s", nu15, 7.7, HMCODE_2020_FEEDBACK, 0, 0.05, 0.15);
   run_nu(HMCODE_2020_FEEDBACK, 0.05, 0.15);
   k_lo = 1e-3;
   TEST_END();
