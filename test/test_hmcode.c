@@ -456,8 +456,8 @@ int main(void) {
    * for this w0, wa ignored), we and CAMB from the growth equation: 1.0190 against 1.0161. With
    * CLASS's factor in place of ours we agree with CLASS to 0.039 % max (run_other below) and miss
    * CAMB by 0.152 % (z = 0, k = 9.9 h/Mpc); with ours, 0.069 % from CAMB and 0.188 % from CLASS
-   * (k = 8 h/Mpc). CLASS's own P_nl/P_lin is 0.154 % from CAMB's at k = 8 h/Mpc (z = 0), where
-   * in LCDM the two agree to 0.050 %. */
+   * (k = 8 h/Mpc, measured once, not run here). The files alone say the same: CLASS's P_nl/P_lin is
+   * 0.154 % from CAMB's at k = 8 h/Mpc (z = 0), where in LCDM the two agree to 0.050 %. */
   run_method("w", w, HMCODE_2016, 1, 0.05, 0.1);
   run_other("w", w, 7.7, HMCODE_2020, 0, 0.05, 0.15);
   run_other("w", w, 7.7, HMCODE_2016, 1, 0.05, 0.15);
