@@ -15,6 +15,7 @@
 #include "primordial.h"
 #include "spectra.h"
 #include "chain.h"
+#include "pk_table.h"
 #include "testlib.h"
 #include "thermodynamics.h"
 
@@ -32,35 +33,9 @@ static int run_chain(const char *extra, const char *pre, struct cosmology *r) {
 
 /* ---- reference files ---- */
 
-#define MAX_ROWS 1024
-
-struct table {
-  int n;
-  double k[MAX_ROWS], p[MAX_ROWS]; /* h/Mpc, (Mpc/h)^3 */
-};
-
-static int load(const char *path, struct table *t) {
-  FILE *f = fopen(path, "r");
-  CHECK(f != NULL, "cannot read %s", path);
-  if (f == NULL) return 0;
-  char line[1024];
-  t->n = 0;
-  while (fgets(line, sizeof line, f) && t->n < MAX_ROWS)
-    if (line[0] != '#' && sscanf(line, "%lf %lf", &t->k[t->n], &t->p[t->n]) == 2) t->n++;
-  fclose(f);
-  return t->n > 1;
-}
-
-static double interp_loglog(const struct table *t, double k) {
-  int i = 0;
-  while (i < t->n - 2 && t->k[i + 1] < k) i++;
-  double u = log(k / t->k[i]) / log(t->k[i + 1] / t->k[i]);
-  return exp((1 - u) * log(t->p[i]) + u * log(t->p[i + 1]));
-}
-
 /* ours(k) at the reference's k (the sparser grid), 1e-4 <= k <= 10 h/Mpc: the largest |dP/P| below
  * the first k where P_ref/P_LCDM < 0.5 and < 0.1 */
-static void compare(const struct cosmology *r, int ia, double z, const struct table *ref, const struct table *lcdm,
+static void compare(const struct cosmology *r, int ia, double z, const struct pk_table *ref, const struct pk_table *lcdm,
                     double *worst_05, double *worst_01) {
   vf_err err;
   double h = r->ba.h;
@@ -69,7 +44,7 @@ static void compare(const struct cosmology *r, int ia, double z, const struct ta
   for (int i = 0; i < ref->n; i++) {
     double k = ref->k[i], p;
     if (k < 1e-4 || k > 10) continue;
-    double ratio = ref->p[i] / interp_loglog(lcdm, k);
+    double ratio = ref->v[i] / pk_table_at(lcdm, k);
     past_05 |= ratio < 0.5;
     past_01 |= ratio < 0.1;
     if (past_01) break;
@@ -77,7 +52,7 @@ static void compare(const struct cosmology *r, int ia, double z, const struct ta
       CHECK(0, "pk_at: %s", err.msg);
       return;
     }
-    double e = fabs(p * h * h * h / ref->p[i] - 1);
+    double e = fabs(p * h * h * h / ref->v[i] - 1);
     *worst_01 = fmax(*worst_01, e);
     if (!past_05) *worst_05 = fmax(*worst_05, e);
   }
@@ -85,11 +60,14 @@ static void compare(const struct cosmology *r, int ia, double z, const struct ta
 
 static void against_references(void) {
   static const char *const gamma_list = "gamma_k = 0, 0.785398163397, 1.570796326795\n";
-  struct table lcdm[2];
+  struct pk_table lcdm[2];
   for (int iz = 0; iz < 2; iz++) {
     char path[128];
     snprintf(path, sizeof path, "test/data/lcdm_z%d_pk.dat", iz + 1);
-    if (!load(path, &lcdm[iz])) return;
+    if (!pk_table_load(path, 1, &lcdm[iz])) {
+      CHECK(0, "cannot read %s", path);
+      return;
+    }
   }
   /* class.VFDM starts its y = 2m/H from the radiation density alone, so its whole run has the
    * effective mass m (1 + eps), eps = y H / (2 m) - 1 read off its own background files
@@ -115,8 +93,11 @@ static void against_references(void) {
                 snprintf(path, sizeof path, "test/data/vfdm_m%d_g%d_z%d_pk.dat", mass[im], ia, iz + 1);
               else
                 snprintf(path, sizeof path, "test/data/sfdm_m%d_z%d_pk.dat", mass[im], iz + 1);
-              struct table ref;
-              if (!load(path, &ref)) continue;
+              struct pk_table ref;
+              if (!pk_table_load(path, 1, &ref)) {
+                CHECK(0, "cannot read %s", path);
+                continue;
+              }
               double w05, w01;
               compare(&r, ia, iz == 0 ? 0. : 20., &ref, &lcdm[iz], &w05, &w01);
               const char *at = field == 1 ? "" : effective ? " (class.VFDM's effective mass)" : " (input mass, not checked)";

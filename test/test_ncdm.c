@@ -17,6 +17,7 @@
 #include "constants.h"
 #include "quad.h"
 #include "spline.h"
+#include "pk_table.h"
 #include "testlib.h"
 
 static char root[256];
@@ -36,55 +37,9 @@ static int run(const char *extra, const char *pre, struct cosmology *c, vf_err *
 
 /* ---- P(k) files ---- */
 
-#define MAX_ROWS 4096
-struct table {
-  int n;
-  double k[MAX_ROWS], v[MAX_ROWS];
-};
-
-static int load(const char *path, struct table *t) {
-  FILE *f = fopen(path, "r");
-  if (f == NULL) return 0;
-  char line[1024];
-  t->n = 0;
-  while (fgets(line, sizeof line, f) && t->n < MAX_ROWS)
-    if (line[0] != '#' && sscanf(line, "%lf %lf", &t->k[t->n], &t->v[t->n]) == 2) t->n++;
-  fclose(f);
-  return t->n > 0;
-}
-
-static double density(const struct table *t) {
-  return (t->n - 1) / log10(t->k[t->n - 1] / t->k[0]);
-}
-
-static double interp_loglog(const struct table *t, double k) {
-  int i = 0;
-  while (i < t->n - 2 && t->k[i + 1] < k) i++;
-  double u = log(k / t->k[i]) / log(t->k[i + 1] / t->k[i]);
-  return exp((1 - u) * log(t->v[i]) + u * log(t->v[i + 1]));
-}
-
-/* compare_pk.py: rms and largest |P/P_ref - 1| on the sparser grid, 1e-4 <= k <= 10 h/Mpc */
-static void compare_pk(const struct table *ours, const struct table *ref, double *rms, double *worst) {
-  const struct table *grid = density(ours) <= density(ref) ? ours : ref;
-  const struct table *other = grid == ours ? ref : ours;
-  double sum = 0;
-  int n = 0;
-  *worst = 0;
-  for (int i = 0; i < grid->n; i++) {
-    double k = grid->k[i];
-    if (k < 1e-4 || k > 10 || k < other->k[0] || k > other->k[other->n - 1]) continue;
-    double p = interp_loglog(other, k), e = grid == ours ? grid->v[i] / p - 1 : p / grid->v[i] - 1;
-    sum += e * e;
-    n++;
-    *worst = fmax(*worst, fabs(e));
-  }
-  *rms = n > 0 ? sqrt(sum / n) : INFINITY;
-}
-
 /* sigma(8 Mpc/h) of a pk file (h units) over [k_lo, k_hi]: ln P splined in ln k, Simpson in ln k */
-static double sigma8_of_file(const struct table *t, double k_lo, double k_hi) {
-  static double x[MAX_ROWS], y[MAX_ROWS], d2[MAX_ROWS];
+static double sigma8_of_file(const struct pk_table *t, double k_lo, double k_hi) {
+  static double x[PK_TABLE_MAX], y[PK_TABLE_MAX], d2[PK_TABLE_MAX];
   vf_err err;
   for (int i = 0; i < t->n; i++) {
     x[i] = log(t->k[i]);
@@ -107,19 +62,19 @@ static double sigma8_of_file(const struct table *t, double k_lo, double k_hi) {
 static void compare_spectra(const struct cosmology *cp, const char *ref_name, const char *label) {
   vf_err err;
   CHECK(spectra_write(&cp->sp, &cp->pt, &cp->ba, root, 1, 0, &err) == VF_OK, "write: %s", err.msg);
-  static struct table ours, ref;
+  static struct pk_table ours, ref;
   const char *what[2] = {"pk", "pk_cb"};
   for (int iz = 1; iz <= 2; iz++)
     for (int w = 0; w < 2; w++) {
       char path[512], ref_path[512];
       snprintf(path, sizeof path, "%sz%d_%s.dat", root, iz, what[w]);
       snprintf(ref_path, sizeof ref_path, "test/data/%s_z%d_%s.dat", ref_name, iz, what[w]);
-      if (!load(path, &ours) || !load(ref_path, &ref)) {
+      if (!pk_table_load(path, 1, &ours) || !pk_table_load(ref_path, 1, &ref)) {
         CHECK(0, "cannot read %s or %s", path, ref_path);
         continue;
       }
       double rms, worst;
-      compare_pk(&ours, &ref, &rms, &worst);
+      pk_table_compare(&ours, &ref, &rms, &worst);
       printf("%s: %-5s z = %-2s against CLASS pk_ref: rms %.4f%%, largest %.4f%% (issue: 0.05 %%, 0.15 %%)\n", label,
              what[w], iz == 1 ? "0" : "20", 100 * rms, 100 * worst);
       CHECK(rms <= 5e-4 && worst <= 1.5e-3, "%s, %s z%d: rms %.4f%%, largest %.4f%%", label, what[w], iz, 100 * rms,

@@ -15,6 +15,7 @@
 #include "spectra.h"
 #include "spline.h"
 #include "chain.h"
+#include "pk_table.h"
 #include "testlib.h"
 #include "thermodynamics.h"
 
@@ -29,79 +30,11 @@ static int run_chain(const char *extra, struct cosmology *r, vf_err *err) {
   return run_chain_pre(extra, NULL, r, err);
 }
 
-/* ---- tables ---- */
-
-#define MAX_ROWS 4096
-
-struct table {
-  int n;
-  double k[MAX_ROWS], v[MAX_ROWS];
-  char title_line[8192]; /* last header line */
-};
-
-/* Column col (0 = k) of a CLASS-format file, with k in column 0. */
-static int load(const char *path, int col, struct table *t) {
-  FILE *f = fopen(path, "r");
-  if (f == NULL) return 0;
-  char line[8192];
-  t->n = 0;
-  t->title_line[0] = 0;
-  while (fgets(line, sizeof line, f) && t->n < MAX_ROWS) {
-    if (line[0] == '#') {
-      snprintf(t->title_line, sizeof t->title_line, "%s", line);
-      continue;
-    }
-    char *p = line, *end;
-    double values[64];
-    int n = 0;
-    while (n < 64) {
-      double x = strtod(p, &end);
-      if (end == p) break;
-      values[n++] = x;
-      p = end;
-    }
-    if (n > col) {
-      t->k[t->n] = values[0];
-      t->v[t->n++] = values[col];
-    }
-  }
-  fclose(f);
-  return t->n > 0;
-}
-
-static double density(const struct table *t) {
-  return (t->n - 1) / log10(t->k[t->n - 1] / t->k[0]);
-}
-
-static double interp_loglog(const struct table *t, double k) {
-  int i = 0;
-  while (i < t->n - 2 && t->k[i + 1] < k) i++;
-  double u = log(k / t->k[i]) / log(t->k[i + 1] / t->k[i]);
-  return exp((1 - u) * log(fabs(t->v[i]) + 1e-300) + u * log(fabs(t->v[i + 1]) + 1e-300));
-}
-
-/* compare_pk.py: rms and largest |P/P_ref - 1| on the sparser grid inside [kmin, kmax]. */
-static void compare_pk(const struct table *ours, const struct table *ref, double *rms, double *worst) {
-  const struct table *grid = density(ours) <= density(ref) ? ours : ref;
-  const struct table *other = grid == ours ? ref : ours;
-  double sum = 0;
-  int n = 0;
-  *worst = 0;
-  for (int i = 0; i < grid->n; i++) {
-    double k = grid->k[i];
-    if (k < 1e-4 || k > 10 || k < other->k[0] || k > other->k[other->n - 1]) continue;
-    double p_other = interp_loglog(other, k);
-    double e = grid == ours ? grid->v[i] / p_other - 1 : p_other / grid->v[i] - 1;
-    sum += e * e;
-    n++;
-    if (fabs(e) > *worst) *worst = fabs(e);
-  }
-  *rms = n > 0 ? sqrt(sum / n) : INFINITY;
-}
+/* ---- tables (pk_table.h) ---- */
 
 /* Transfer functions oscillate: our column is splined in ln k onto the reference's k, k_min <= k <= 10. */
-static double worst_transfer(const struct table *ours, const struct table *ref, double k_min) {
-  static double x[MAX_ROWS], d2[MAX_ROWS];
+static double worst_transfer(const struct pk_table *ours, const struct pk_table *ref, double k_min) {
+  static double x[PK_TABLE_MAX], d2[PK_TABLE_MAX];
   vf_err err;
   for (int i = 0; i < ours->n; i++) x[i] = log(ours->k[i]);
   if (spline_init1(x, ours->v, ours->n, SPLINE_NOT_A_KNOT, d2, &err) != VF_OK) return INFINITY;
@@ -153,11 +86,11 @@ static void against_class(void) {
     char ours_path[512], ref_path[512];
     snprintf(ours_path, sizeof ours_path, "%sz%d_pk.dat", root, i);
     snprintf(ref_path, sizeof ref_path, "test/data/lcdm_z%d_pk.dat", i);
-    static struct table ours, ref;
-    CHECK(load(ours_path, 1, &ours) && load(ref_path, 1, &ref), "cannot read %s or %s", ours_path, ref_path);
+    static struct pk_table ours, ref;
+    CHECK(pk_table_load(ours_path, 1, &ours) && pk_table_load(ref_path, 1, &ref), "cannot read %s or %s", ours_path, ref_path);
     CHECK(strcmp(ours.title_line, ref.title_line) == 0, "pk column titles:\n%s%s", ours.title_line, ref.title_line);
     double rms, worst;
-    compare_pk(&ours, &ref, &rms, &worst);
+    pk_table_compare(&ours, &ref, &rms, &worst);
     printf("P(k) at z = %s: rms %.4f%%, largest %.4f%%\n", i == 1 ? "0" : i == 2 ? "20" : "1020", 100 * rms,
            100 * worst);
     if (i < 3) CHECK(rms <= 1e-3, "P(k) z%d: rms %.4f%% > 0.1%%", i, 100 * rms);
@@ -168,7 +101,7 @@ static void against_class(void) {
    * Below k = 2e-3 h/Mpc CLASS's t_b at z = 1020 is 0.3 % off: its modes start too late (at
    * tau_c/tau_H = 0.0015) for the superhorizon velocity; ours, started earlier, moves by 1e-5 when
    * started 10 or 100 times earlier still, and reproduces CLASS's value to 0.07 % from CLASS's start. */
-  static struct table ours, ref;
+  static struct pk_table ours, ref;
   char path[512];
   struct {
     int z_index, ours_col, ref_col;
@@ -181,19 +114,19 @@ static void against_class(void) {
             {3, 10, 2, "test/data/lcdm_vtk_z1020_tk.dat", "t_b, z = 1020, k > 2e-3 h/Mpc", 2e-3}};
   for (size_t i = 0; i < sizeof tk / sizeof tk[0]; i++) {
     snprintf(path, sizeof path, "%sz%d_tk.dat", root, tk[i].z_index);
-    CHECK(load(path, tk[i].ours_col, &ours) && load(tk[i].ref_file, tk[i].ref_col, &ref), "cannot read %s",
+    CHECK(pk_table_load(path, tk[i].ours_col, &ours) && pk_table_load(tk[i].ref_file, tk[i].ref_col, &ref), "cannot read %s",
           path);
     double worst = worst_transfer(&ours, &ref, tk[i].k_min);
     printf("%s: largest difference %.4f%%\n", tk[i].name, 100 * worst);
     CHECK(worst <= 3e-3, "%s: %.4f%% > 0.3%%", tk[i].name, 100 * worst);
   }
   snprintf(path, sizeof path, "%sz3_tk.dat", root);
-  CHECK(load(path, 1, &ours) && strstr(ours.title_line, "11:t_b") != NULL && strstr(ours.title_line, "t_cdm") == NULL,
+  CHECK(pk_table_load(path, 1, &ours) && strstr(ours.title_line, "11:t_b") != NULL && strstr(ours.title_line, "t_cdm") == NULL,
         "tk columns: %s", ours.title_line);
 
   /* the perturbation file: CLASS's names; theta_cdm = k^2 alpha is the Newtonian-gauge CDM velocity */
   snprintf(path, sizeof path, "%sperturbations_k0_s.dat", root);
-  CHECK(load(path, 2, &ours) && strstr(ours.title_line, "3:delta_g") && strstr(ours.title_line, "psi") &&
+  CHECK(pk_table_load(path, 2, &ours) && strstr(ours.title_line, "3:delta_g") && strstr(ours.title_line, "psi") &&
             ours.n > 100,
         "perturbation file %s: %d rows, titles %s", path, ours.n, ours.title_line);
   chain_free(&r);
@@ -302,8 +235,8 @@ static void angles(void) {
     char path[512];
     CHECK(spectra_write(&r.sp, &r.pt, &r.ba, root, 1, 0, &err) == VF_OK, "write: %s", err.msg);
     snprintf(path, sizeof path, "%spk.dat", root);
-    static struct table t;
-    CHECK(load(path, 2, &t) && strstr(t.title_line, "3:P(gamma_k=1.2) (Mpc/h)^3"), "two-angle columns: %s",
+    static struct pk_table t;
+    CHECK(pk_table_load(path, 2, &t) && strstr(t.title_line, "3:P(gamma_k=1.2) (Mpc/h)^3"), "two-angle columns: %s",
           t.title_line);
   }
   chain_free(&r);

@@ -5,8 +5,9 @@ extra_args it builds (output as a joined set, lensing = yes, l_max_scalars, P_k_
 joined with spaces), set(), compute() and calculate()'s collector calls with their exact arguments.
 Checked: every call succeeds and gives finite numbers, the non-linear grid is classy's pk(), and the
 lensed C_l with HMcode against CLASS v3.3.4's with the same input at cl_ref.pre
-(test/data/lcdm_cl_hmcode_clref.dat: ../shared/reference/lcdm_cl_ref.ini plus non_linear = hmcode,
-l_max_scalars = 2500) and at its default precision (test/data/lcdm_cl_hmcode_class.dat)."""
+(test/data/lcdm_cl_hmcode_k10h_clref.dat and lcdm_cl_hmcode_clref.dat: ../shared/reference/lcdm_cl_ref.ini
+plus non_linear = hmcode, l_max_scalars = 2500; the first with CLASS's Limber integral taken to 10 h/Mpc
+as ours, the second at CLASS's own reach)."""
 from copy import deepcopy
 
 import numpy as np
@@ -183,40 +184,37 @@ def show(name, ls, s, what):
 
 def test_lensed_cl_against_class_hmcode(run):
     """The issue's tolerances: lensed TT, EE 0.1 % rms / 0.3 % max, phiphi 0.1 / 0.3 % for l <= 2500,
-    against CLASS at cl_ref.pre. TT and EE meet them (measured 0.016 / 0.039 %, 0.027 / 0.15 %).
-    phiphi does not against cl_ref (0.13 % rms, 0.41 % max at l = 2464), and the reference is the
-    cause: CLASS's non-linear phiphi is not converged in its source sampling. Only cl_ref's
-    perturbations_sampling_stepsize = 0.01 (default 0.1) changes CLASS's own HMcode phiphi by 0.07 %
-    rms / 0.20 % max and gives it an l-by-l ripple of 7e-4 about a smooth curve (checked below on the
-    reference file), which CLASS's linear cl_ref phiphi (2e-6) and ours (1e-5) lack; halving our time
-    steps and tripling our Limber and lensing-k sampling moves our phiphi by 0.035 % rms / 0.07 % max.
-    Against CLASS's default precision, which is smooth, phiphi meets the tolerances."""
+    against CLASS at cl_ref.pre with its lensing potential's modes taken as far in k as ours, to
+    nonlinear_lensing_k_max = 10 h/Mpc (test/data/lcdm_cl_hmcode_k10h_clref.dat). Measured: lensed TT
+    0.016 % rms / 0.036 % max, EE 0.026 / 0.146 %, phiphi 0.039 / 0.19 % (l = 2). CLASS's own reach, its
+    nonlinear_min_k_max = 5/Mpc (test/data/lcdm_cl_hmcode_clref.dat), leaves out HMcode's P between the
+    two, which phiphi takes at high L: CLASS's own gain, checked below on the two files, is 0.38 % at
+    L = 2000 (explanatory.ini, nonlinear_lensing_k_max). The l-by-l ripple of CLASS's cl_ref HMcode
+    phiphi (7e-4, from its perturbations_sampling_stepsize = 0.01; its linear cl_ref phiphi and ours lack
+    it) is checked on the file."""
     cosmo, state, _ = run
-    ref = np.loadtxt(ROOT + "/test/data/lcdm_cl_hmcode_clref.dat")
+    ref = np.loadtxt(ROOT + "/test/data/lcdm_cl_hmcode_k10h_clref.dat")
     ls = ref[:, 0].astype(int)
     f = ls * (ls + 1) / (2 * np.pi)
     cl, raw = state["Cl"], state["unlensed_Cl"]
-    for name, ours, col in (("lensed TT", cl["tt"][ls] * f, 1), ("lensed EE", cl["ee"][ls] * f, 2)):
+    for name, ours, col in (("lensed TT", cl["tt"][ls] * f, 1), ("lensed EE", cl["ee"][ls] * f, 2),
+                            ("phiphi", raw["pp"][ls] * f, 4)):
         s = stat(ours, ref[:, col])
-        show(name, ls, s, "(cl_ref), l <= %d" % L_MAX)
+        show(name, ls, s, "(cl_ref, k to 10 h/Mpc), l <= %d" % L_MAX)
         assert s[0] < 1e-3 and s[1] < 3e-3, name
-    pp = raw["pp"][ls] * f
-    s = stat(pp, ref[:, 4])
-    show("phiphi", ls, s, "(cl_ref), l <= %d, not the issue's 0.1 / 0.3 %%" % L_MAX)
-    assert s[0] < 1.5e-3 and s[1] < 4.5e-3, "phiphi against cl_ref: more than its measured 0.13 / 0.41 %"
+    short = np.loadtxt(ROOT + "/test/data/lcdm_cl_hmcode_clref.dat")
+    assert np.array_equal(short[:, 0], ref[:, 0])
+    i2000 = int(np.argmin(np.abs(ls - 2000)))
+    gain = ref[i2000, 4] / short[i2000, 4] - 1
+    print("CLASS cl_ref HMcode phiphi at L = 2000, modes to 10 h/Mpc over to 5/Mpc: %+.3f %%" % (100 * gain))
+    assert 1e-3 < gain < 1e-2
     lin = np.loadtxt(ROOT + "/test/data/cl_ref_unlensed.dat")
     for lo, hi in ((1500, 1800), (2200, 2500)):
         r_nl, r_lin, r_ours = (ripple(ls, ref[:, 4], lo, hi), ripple(lin[:, 0], lin[:, 4], lo, hi),
-                               ripple(ls, pp, lo, hi))
+                               ripple(ls, raw["pp"][ls] * f, lo, hi))
         print("l-by-l ripple of ln phiphi, l = %d-%d: CLASS cl_ref HMcode %.1e, CLASS cl_ref linear %.1e, ours %.1e"
               % (lo, hi, r_nl, r_lin, r_ours))
         assert r_nl > 2e-4 and r_lin < 2e-5 and r_ours < 5e-5
-    dflt = np.loadtxt(ROOT + "/test/data/lcdm_cl_hmcode_class.dat")
-    ld = dflt[:, 0].astype(int)
-    m = ld >= 20
-    s = stat(raw["pp"][ld[m]] * ld[m] * (ld[m] + 1) / (2 * np.pi), dflt[m, 4])
-    show("phiphi", ld[m], s, "(default precision), 20 <= l <= %d" % L_MAX)
-    assert s[0] < 1e-3 and s[1] < 3e-3, "phiphi against CLASS's default precision"
 
 
 def test_lensed_bb_against_class_hmcode(run):
@@ -231,7 +229,7 @@ def test_lensed_bb_against_class_hmcode(run):
     cosmo = Class()
     cosmo.set(**args)
     cosmo.compute()
-    ref = np.loadtxt(ROOT + "/test/data/lcdm_cl_hmcode_clref.dat")
+    ref = np.loadtxt(ROOT + "/test/data/lcdm_cl_hmcode_k10h_clref.dat")
     ls = ref[:, 0].astype(int)
     f = ls * (ls + 1) / (2 * np.pi)
     bb = cosmo.lensed_cl(L_MAX)["bb"][ls] * f

@@ -105,8 +105,8 @@ static int read_precision(struct nonlinear *nl, struct ini *ini, vf_err *err) {
   };
   nl->lensing_z_max = 10.;
   /* HMcode-2020's calibration limit (Mead et al. 2021). The non-linear phiphi takes modes far beyond
-   * the linear one's: at L = 2000, k > 2.5/Mpc (where CLASS's Limber integral stops) adds 1.5 %, k >
-   * 10 h/Mpc another 0.3 %, of a halo model no longer calibrated there (explanatory.ini). */
+   * the linear one's: at L = 2000, those between 5/Mpc (where CLASS's stop) and 10 h/Mpc add 0.4 %, and
+   * beyond, where no halo model is calibrated, another 1.4 % (explanatory.ini). */
   nl->lensing_k_max = 10.;
   for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
     VF_TRY(err, ini_get_double(ini, keys[i].key, keys[i].v, NULL, err));
