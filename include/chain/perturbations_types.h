@@ -63,6 +63,9 @@ struct pt_precision {
   double tensor_tau_points_per_period;      /* after recombination, their source times resolve
                                                2 pi / k_max by this many points (h' oscillates as j_l) */
   double tensor_k_step_rs;                  /* their linear k step, in units of 2 pi / r_s(z_*) */
+  /* the waves the scalar modes source (output = gw, perturbations_gw.c) */
+  double gw_wkb_k_tau;                      /* carried to today by their adiabatic invariant from
+                                               this k tau (and once the sources are smooth) */
 };
 
 /* `tensor method`: the photons alone (no neutrino stress: a test of its damping), or every species
@@ -70,7 +73,7 @@ struct pt_precision {
 enum { PT_TENSOR_PHOTONS, PT_TENSOR_EXACT };
 
 /* Requested outputs (the `output` key). */
-enum { PT_OUT_MPK = 1, PT_OUT_MTK = 2, PT_OUT_VTK = 4, PT_OUT_TCL = 8, PT_OUT_PCL = 16, PT_OUT_LCL = 32 };
+enum { PT_OUT_MPK = 1, PT_OUT_MTK = 2, PT_OUT_VTK = 4, PT_OUT_TCL = 8, PT_OUT_PCL = 16, PT_OUT_LCL = 32, PT_OUT_GW = 64 };
 #define PT_OUT_CL (PT_OUT_TCL | PT_OUT_PCL | PT_OUT_LCL)
 #define PT_L_MAX_CL 5000
 
@@ -170,6 +173,12 @@ struct perturbations {
   int n_out;                        /* every time a mode reports at: tau_z and tau_src merged */
   double *tau_out;
   int *out_index;                   /* >= 0: sample z index; < 0: source time -1 - index */
+  int gw;                           /* 1: this instance computes the sourced waves (output = gw): set by the
+                                       driver for the main run only, not for the private runs copied from
+                                       the input (angle_modes, cl_angles, epoch_derivative, the LCDM twin) */
+  /* output = gw: per (angle, mode) [ia * n_k + ik], per unit primordial curvature R, the free wave's
+   * (H'^2 + k^2 H^2) today (1/Mpc^2, a_0 = 1) and the time it was handed to the invariant (Mpc) */
+  double *gw_energy, *gw_tau_wkb;
   double tau_0;
   double tau_switch_hi;             /* tau at z = 100: upper bracket of the approximation switches */
 };

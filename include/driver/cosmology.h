@@ -18,6 +18,7 @@
 #include "perturbations.h"
 #include "primordial.h"
 #include "spectra.h"
+#include "spectra_gw.h"
 #include "tensor_cl.h"
 #include "thermodynamics.h"
 #include "transfer.h"
@@ -51,6 +52,7 @@ struct cosmology {
   struct perturbations pt_t; /* the tensor modes (modes = t): a copy of pt's input with tensor = 1 */
   struct primordial pm;
   struct spectra sp;
+  struct gw_spectrum gw; /* output = gw: the waves the scalar modes source */
   struct nonlinear nl;
   struct angle_modes am; /* modes at the angles the stages below need beyond gamma_k */
   struct anisotropy an;

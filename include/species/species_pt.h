@@ -182,6 +182,15 @@ struct species_pt {
   void (*tensor_initial)(const struct pt_mode *m, int is, double dh, double *y);
   void (*tensor_derivs)(const struct pt_mode *m, int is, const double *y, double *dy);
   double (*tensor_stress)(const struct pt_mode *m, int is, const double *y);
+
+  /* -- gravitational waves sourced by the scalar modes (output = gw, perturbations_gw.c); NULL: none --
+   * In a sheared background (the vector field's Bianchi I) a scalar mode sources the + polarisation
+   * H of h_ij: H'' + 2 conf_H H' + k^2 H = sum_s gw_source_s. The species' term at m->tau from its slice
+   * y (m->mt valid), read at the scalar mode's accepted steps. */
+  double (*gw_source)(const struct pt_mode *m, int is, const double *y);
+  /* The time (Mpc) from which that term changes only as fast as the expansion (no oscillation of its
+   * own): the waves are handed to their adiabatic invariant no earlier. NULL: from the start. */
+  double (*gw_source_smooth_from)(const struct background *ba, int is);
 };
 
 /* Spatial curvature in the scalar hierarchies (Tram & Lesgourgues 2013, Lesgourgues & Tram 2014):

@@ -20,7 +20,7 @@ static const struct {
   int list, case_sensitive;
   const char *available, *others;
 } choices[] = {
-    {"output", 1, 1, "mPk mTk vTk mPk_multipoles mPk_fit vbc tCl pCl lCl", "nCl dCl sCl dTk Sd"},
+    {"output", 1, 1, "mPk mTk vTk mPk_multipoles mPk_fit vbc tCl pCl lCl gw", "nCl dCl sCl dTk Sd"},
     {"modes", 1, 0, "s t", "v"},
     {"ic", 1, 0, "ad vfi", "bi cdi nid niv"},
     {"gauge", 0, 0, "synchronous sync", "newtonian newt"},

@@ -55,6 +55,7 @@ static void precision_defaults(struct pt_precision *pr) {
   pr->tensor_k_max_tau0_over_l_max = 3; /* CLASS's cl_ref.pre; explanatory.ini: the tail beyond */
   pr->tensor_tau_points_per_period = 3;
   pr->tensor_k_step_rs = 0.035;
+  pr->gw_wkb_k_tau = 100; /* the invariant's error there: O((k tau)^-2) = 1e-4 */
 }
 
 static int read_positive(struct ini *ini, const char *key, double *value, vf_err *err) {
@@ -110,6 +111,7 @@ static int read_precision(struct pt_precision *pr, struct ini *ini, vf_err *err)
       {"tensor_k_max_tau0_over_l_max", &pr->tensor_k_max_tau0_over_l_max},
       {"tensor_tau_points_per_period", &pr->tensor_tau_points_per_period},
       {"tensor_k_step_rs", &pr->tensor_k_step_rs},
+      {"gw_wkb_k_tau", &pr->gw_wkb_k_tau},
   };
   for (size_t i = 0; i < sizeof reals / sizeof reals[0]; i++)
     VF_TRY(err, read_positive(ini, reals[i].key, reals[i].value, err));
@@ -173,6 +175,7 @@ static int read_output(struct perturbations *pt, struct ini *ini, vf_err *err) {
     if (strcmp(item, "tCl") == 0) pt->output |= PT_OUT_TCL;
     if (strcmp(item, "pCl") == 0) pt->output |= PT_OUT_PCL;
     if (strcmp(item, "lCl") == 0) pt->output |= PT_OUT_LCL;
+    if (strcmp(item, "gw") == 0) pt->output |= PT_OUT_GW;
   }
   pt->l_max_cl = 2500;
   VF_TRY(err, ini_get_int(ini, "l_max_scalars", &pt->l_max_cl, &found, err));
@@ -189,8 +192,8 @@ static int read_output(struct perturbations *pt, struct ini *ini, vf_err *err) {
     if (strcasecmp(item, "t") == 0) pt->has_tensors = 1;
   }
   VF_CHECK(err, pt->has_scalars || pt->has_tensors, "%s: give s, t or both", ini_where(ini, "modes", where, sizeof where));
-  VF_CHECK(err, pt->has_scalars || !(pt->output & (PT_OUT_MPK | PT_OUT_MTK | PT_OUT_VTK | PT_OUT_LCL)),
-           "%s: mPk, mTk, vTk and lCl come from the scalar modes: add s to 'modes' or keep tCl, pCl in 'output'",
+  VF_CHECK(err, pt->has_scalars || !(pt->output & (PT_OUT_MPK | PT_OUT_MTK | PT_OUT_VTK | PT_OUT_LCL | PT_OUT_GW)),
+           "%s: mPk, mTk, vTk, lCl and gw come from the scalar modes: add s to 'modes' or keep tCl, pCl in 'output'",
            ini_where(ini, "modes", where, sizeof where));
   pt->l_max_tensors = 500;
   VF_TRY(err, ini_get_int(ini, "l_max_tensors", &pt->l_max_tensors, &found, err));
@@ -231,6 +234,18 @@ static int read_ic(struct perturbations *pt, struct ini *ini, vf_err *err) {
     snprintf(pt->ic_iso[pt->n_ic_iso++], sizeof pt->ic_iso[0], "%s", tok);
   }
   VF_CHECK(err, pt->ic_ad || pt->n_ic_iso > 0, "%s: no initial mode", ini_where(ini, "ic", where, sizeof where));
+  return VF_OK;
+}
+
+/* output = gw: a species sources the waves, from the adiabatic mode alone (the source is derived for it) */
+static int check_gw(const struct perturbations *pt, const struct background *ba, vf_err *err) {
+  if (!pt->gw) return VF_OK;
+  int found = 0;
+  for (int s = 0; s < ba->n_species; s++) found |= ba->type[s]->pt != NULL && ba->type[s]->pt->gw_source != NULL;
+  VF_CHECK(err, found, "output = gw: no species of this run sources gravitational waves (a vector field, Omega_vf > 0, "
+                       "in Bianchi I)");
+  VF_CHECK(err, pt->ic_ad && pt->n_ic_iso == 0 && !pt->ic_epoch_derivative,
+           "output = gw: the sourced waves are derived for the adiabatic mode alone: give ic = ad");
   return VF_OK;
 }
 
@@ -745,9 +760,11 @@ static void progress_end(struct progress *pg) {
 static int init_modes(struct perturbations *pt, const struct background *ba, const struct thermodynamics *th,
                       vf_err *err) {
   pt->has_modes = (pt->tensor || pt->has_scalars) &&
-                  ((pt->output & (PT_OUT_MPK | PT_OUT_MTK | PT_OUT_VTK | PT_OUT_CL)) != 0 || pt->n_k_output > 0);
+                  ((pt->output & (PT_OUT_MPK | PT_OUT_MTK | PT_OUT_VTK | PT_OUT_CL | PT_OUT_GW)) != 0 || pt->n_k_output > 0);
   if (!pt->has_modes) return VF_OK;
   VF_TRY(err, check_ic(pt, ba, err));
+  if (pt->tensor) pt->gw = 0;
+  VF_TRY(err, check_gw(pt, ba, err));
   /* the angles belong to the vector field, which also reads class.VFDM's spelling theta_Ak */
   int n_vf_angles;
   const double *vf_angles = background_mode_angles(ba, &n_vf_angles);
@@ -774,6 +791,10 @@ static int init_modes(struct perturbations *pt, const struct background *ba, con
   VF_TRY(err, merge_output_times(pt, err));
   VF_TRY(err, alloc_histories(pt, err));
   if (!pt->tensor) VF_ALLOC(err, pt->samples, (size_t)pt->n_angles * pt->n_k * pt->n_z * pt->sl.n);
+  if (pt->gw) {
+    VF_ALLOC(err, pt->gw_energy, (size_t)pt->n_angles * pt->n_k);
+    VF_ALLOC(err, pt->gw_tau_wkb, (size_t)pt->n_angles * pt->n_k);
+  }
 
   int n_modes = pt->n_angles * pt->n_k, status = VF_OK, stride = mode_stride(n_modes);
   struct progress pg;
@@ -847,6 +868,9 @@ void perturbations_free(struct perturbations *pt) {
   free(pt->sources);
   free(pt->tau_out);
   free(pt->out_index);
+  free(pt->gw_energy);
+  free(pt->gw_tau_wkb);
+  pt->gw_energy = pt->gw_tau_wkb = NULL;
   pt->tau_src = pt->tau_src_h_free = pt->src_g = pt->src_exp_m_kappa = pt->sources = pt->tau_out = NULL;
   pt->out_index = NULL;
   pt->n_tau_src = pt->n_out = 0;

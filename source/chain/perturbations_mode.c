@@ -11,6 +11,7 @@
 #include <strings.h>
 
 #include "ode.h"
+#include "perturbations_gw.h"
 #include "perturbations_mode.h"
 #include "photon_baryon.h"
 
@@ -29,6 +30,8 @@ struct pt_mode_workspace {
   struct ode_driver *drv_ex;  /* explicit (dopri5), for the pieces that are not stiff */
   struct pt_history *hist;
   double last_row_tau;
+  int gw;                 /* output = gw: the source of the waves is recorded (perturbations_gw.h) */
+  struct pt_gw_record gw_record;
 };
 
 int pt_workspace_alloc(const struct perturbations *pt, struct pt_mode_workspace **out, vf_err *err) {
@@ -48,6 +51,8 @@ int pt_workspace_alloc(const struct perturbations *pt, struct pt_mode_workspace 
   VF_CHECK(err, w->drv != NULL, "cannot allocate the stiff integrator for %d variables", n);
   w->drv_ex = ode_driver_alloc(&ode_dopri5, n, err);
   VF_CHECK(err, w->drv_ex != NULL, "cannot allocate the explicit integrator for %d variables", n);
+  w->gw = pt->gw;
+  if (w->gw) VF_TRY(err, pt_gw_record_alloc(&w->gw_record, err));
   return VF_OK;
 }
 
@@ -63,6 +68,7 @@ void pt_workspace_free(struct pt_mode_workspace *w) {
   free(w->y_out);
   if (w->drv != NULL) ode_driver_free(w->drv);
   if (w->drv_ex != NULL) ode_driver_free(w->drv_ex);
+  pt_gw_record_free(&w->gw_record);
   free(w);
 }
 
@@ -304,7 +310,7 @@ static void source_row(struct pt_mode_workspace *w, const double *y, double g, d
 static int history_setup(struct pt_mode_workspace *w, vf_err *err) {
   struct pt_history *h = w->hist;
   const struct background *ba = w->ba;
-  int n = 4;
+  int n = w->gw ? 6 : 4;
   for (int s = 0; s < ba->n_species; s++)
     if (ba->type[s]->pt != NULL) n += ba->type[s]->pt->n_columns();
   h->n_col = n;
@@ -322,43 +328,69 @@ static int history_setup(struct pt_mode_workspace *w, vf_err *err) {
   }
   snprintf(h->col_name[c++], sizeof h->col_name[0], "psi");
   snprintf(h->col_name[c++], sizeof h->col_name[0], "phi");
-  w->last_row_tau = -1;
+  if (w->gw) { /* filled by pt_gw_solve after the mode */
+    snprintf(h->col_name[c++], sizeof h->col_name[0], "H_plus_gw");
+    snprintf(h->col_name[c++], sizeof h->col_name[0], "H_plus_prime_gw");
+  }
   return VF_OK;
 }
 
-/* Observer: one row of the perturbation file per accepted step. */
-static int history_observer(double tau, const double *ya, const double *dya, void *params, vf_err *err) {
-  (void)dya;
-  struct pt_mode_workspace *w = params;
+/* One row of the perturbation file at the current time (w->m set for the state y). */
+static int history_row(struct pt_mode_workspace *w, const double *y, vf_err *err) {
   struct pt_history *h = w->hist;
-  if (tau <= w->last_row_tau) return VF_OK; /* the first point of a regime repeats the last row */
-  w->last_row_tau = tau;
   if (h->n_rows == h->cap_rows) {
     double *grown = realloc(h->row, (size_t)2 * h->cap_rows * h->n_col * sizeof(double));
     VF_CHECK(err, grown != NULL, "out of memory for the perturbation history (%d rows)", h->n_rows);
     h->row = grown;
     h->cap_rows *= 2;
   }
-  memcpy(w->y_tmp, w->y, (size_t)w->pt->n_y * sizeof(double));
-  expand(w, ya, w->y_tmp);
-  VF_TRY(err, set_time(w, tau, err));
-  struct pt_fluid tot;
-  metric(w, w->y_tmp, &tot);
   const struct background *ba = w->ba;
   const struct pt_mode *m = &w->m;
   double *row = h->row + (size_t)h->n_rows++ * h->n_col;
   int c = 0;
-  row[c++] = tau;
+  row[c++] = m->tau;
   row[c++] = m->bg.a;
   for (int s = 0; s < ba->n_species; s++) {
     const struct species_pt *spt = ba->type[s]->pt;
     if (spt == NULL) continue;
-    spt->columns(m, s, w->y_tmp + w->pt->offset[s], row + c);
+    spt->columns(m, s, y + w->pt->offset[s], row + c);
     c += spt->n_columns();
   }
   double alpha = m->mt.k2_alpha / m->k2;
   row[c++] = m->mt.alpha_prime + m->bg.conf_H * alpha;
   row[c++] = m->mt.eta - m->bg.conf_H * alpha;
+  if (w->gw) { /* H, H': pt_gw_solve after the mode */
+    row[c++] = NAN;
+    row[c++] = NAN;
+  }
+  return VF_OK;
+}
+
+/* The sourced waves' source at the current time (species_pt.gw_source), into the record. */
+static int gw_record(struct pt_mode_workspace *w, const double *y, vf_err *err) {
+  const struct background *ba = w->ba;
+  double S = 0;
+  for (int s = 0; s < ba->n_species; s++) {
+    const struct species_pt *spt = ba->type[s]->pt;
+    if (spt != NULL && spt->gw_source != NULL) S += spt->gw_source(&w->m, s, y + w->pt->offset[s]);
+  }
+  return pt_gw_record_add(&w->gw_record, w->m.tau, S, w->m.bg.conf_H, w->m.bg.a, err);
+}
+
+/* Observer: after each accepted step, one row of the perturbation file and the waves' source. It only
+ * reads the state: the steps are those of a run without it. */
+static int step_observer(double tau, const double *ya, const double *dya, void *params, vf_err *err) {
+  (void)dya;
+  struct pt_mode_workspace *w = params;
+  if (tau <= w->last_row_tau) return VF_OK; /* the first point of a regime repeats the last row */
+  w->last_row_tau = tau;
+  memcpy(w->y_tmp, w->y, (size_t)w->pt->n_y * sizeof(double));
+  expand(w, ya, w->y_tmp);
+  VF_TRY(err, set_time(w, tau, err));
+  struct pt_fluid tot;
+  metric(w, w->y_tmp, &tot);
+  if (w->hist != NULL) VF_TRY(err, history_row(w, w->y_tmp, err));
+  if (w->gw) VF_TRY(err, gw_record(w, w->y_tmp, err));
   return VF_OK;
 }
 
@@ -562,6 +594,8 @@ int pt_mode_solve(struct perturbations *pt, const struct background *ba, const s
     if (tau_ini < tau_species_early[s]) m->ap.species_early |= 1u << s;
   VF_TRY(err, initial_state(w, err));
   if (hist != NULL) VF_TRY(err, history_setup(w, err));
+  w->last_row_tau = -1;
+  if (w->gw) pt_gw_record_reset(&w->gw_record);
 
   struct ode_options opt = ode_default_options();
   opt.rtol = pr->tol;
@@ -612,7 +646,7 @@ int pt_mode_solve(struct perturbations *pt, const struct background *ba, const s
      * cut-off, where the NDF drop to low order and take many small steps */
     struct ode_driver *drv = m->ap.tca ? w->drv_ex : w->drv;
     if (ode_driver_integrate(drv, w->n_active, active_rhs, NULL, w, t_a, t_b, w->ya, &opt, iz - iz0,
-                             pt->tau_out + iz0, w->y_out, hist != NULL ? history_observer : NULL, NULL,
+                             pt->tau_out + iz0, w->y_out, hist != NULL || w->gw ? step_observer : NULL, NULL,
                              err) != VF_OK)
       return mode_error(w, t_a, t_b, err);
     for (int j = iz0; j < iz; j++) {
@@ -629,6 +663,14 @@ int pt_mode_solve(struct perturbations *pt, const struct background *ba, const s
       }
     }
     expand(w, w->ya, w->y);
+  }
+  if (w->gw) {
+    double tau_smooth = 0;
+    for (int s = 0; s < ba->n_species; s++) {
+      const struct species_pt *spt = ba->type[s]->pt;
+      if (spt != NULL && spt->gw_source_smooth_from != NULL) tau_smooth = fmax(tau_smooth, spt->gw_source_smooth_from(ba, s));
+    }
+    if (pt_gw_solve(pt, &w->gw_record, ia, ik, tau_smooth, hist, err) != VF_OK) return mode_error(w, tau_ini, tau_end, err);
   }
   return VF_OK;
 }

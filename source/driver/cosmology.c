@@ -185,6 +185,7 @@ int cosmology_compute(struct cosmology *c, vf_err *err) {
   VF_TRY(err, shear_quadrupole_init(&c->sq, &c->ba, &c->th, err));
   c->stage = STAGE_PERTURBATIONS; /* a failed init leaves nothing to free */
   const struct perturbations pt_template = c->pt; /* the input as init gets it (epoch_derivative) */
+  c->pt.gw = (c->pt.output & PT_OUT_GW) != 0;      /* the main run's modes only */
   VF_TRY(err, perturbations_init(&c->pt, &c->ba, &c->th, err));
   const int tensor_cl = c->pt.has_tensors && (c->pt.output & (PT_OUT_TCL | PT_OUT_PCL));
   if (tensor_cl) VF_TRY(err, perturbations_init(&c->pt_t, &c->ba, &c->th, err));
@@ -197,6 +198,10 @@ int cosmology_compute(struct cosmology *c, vf_err *err) {
     printf("primordial: r = %.6g, n_t = %.6g, alpha_t = %.6g\n", c->pm.r, c->pm.n_t, c->pm.alpha_t);
   VF_TRY(err, spectra_init(&c->sp, &c->ba, &c->pt, &c->pm, err));
   c->stage = STAGE_SPECTRA;
+  VF_TRY(err, spectra_gw_init(&c->gw, &c->pt, &c->ba, &c->pm, err));
+  char gw_note[1024];
+  spectra_gw_note(&c->gw, gw_note, sizeof gw_note);
+  if (gw_note[0]) fprintf(stderr, "%s\n", gw_note);
   VF_TRY(err, epoch_derivative_init(&c->ed, &pt_template, &c->pt, &c->ba, &c->th, &c->pm, err));
   if (c->op.spectra_verbose >= 1 && c->pt.has_modes)
     printf("spectra: P(k) at %d modes x %d redshift(s) x %d angle(s), sigma8 = %.6g\n", c->sp.n_k, c->sp.n_z,
@@ -416,6 +421,10 @@ int cosmology_write(struct cosmology *c, vf_err *err) {
   return VF_OK;
 }
 
+static int write_gw(const struct cosmology *c, const char *path, vf_err *err) {
+  return spectra_gw_write(&c->gw, path, c->op.headers, err);
+}
+
 static int write_all(struct cosmology *c, vf_err *err) {
   if (c->op.write_parameters) VF_TRY(err, write_file(c, "parameters.ini", write_parameters, err));
   VF_CHECK(err, c->stage == STAGE_DONE, "cosmology_write: nothing computed");
@@ -426,6 +435,7 @@ static int write_all(struct cosmology *c, vf_err *err) {
   VF_TRY(err, spectra_write(&c->sp, &c->pt, &c->ba, c->op.root, c->op.headers, c->op.format_camb, err));
   VF_TRY(err, nonlinear_write(&c->nl, &c->pt, c->op.root, c->op.headers, err));
   VF_TRY(err, perturbations_write(&c->pt, c->op.root, c->op.headers, err));
+  if (c->pt.gw) VF_TRY(err, write_file(c, "gw.dat", write_gw, err));
   VF_TRY(err, anisotropy_write(&c->an, c->op.root, c->op.headers, err));
   VF_TRY(err, velocities_write(&c->vel, c->op.root, c->op.headers, err));
   VF_TRY(err, epoch_derivative_write(&c->ed, c->op.root, c->op.headers, err));
@@ -451,6 +461,7 @@ void cosmology_free(struct cosmology *c) {
   if (c->stage >= STAGE_NONLINEAR) nonlinear_free(&c->nl);
   if (c->stage >= STAGE_SPECTRA) {
     spectra_free(&c->sp);
+    spectra_gw_free(&c->gw);
     epoch_derivative_free(&c->ed);
   }
   if (c->stage >= STAGE_PRIMORDIAL) primordial_free(&c->pm);

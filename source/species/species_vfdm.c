@@ -852,6 +852,33 @@ static void vfdm_pt_fluid(const struct pt_mode *m, int is, const double *state, 
                           2. / 3. * b.rho * b.sin2_g * (-C * uT0 + S * T1);
 }
 
+/* species_pt.gw_source: the source of the + polarisation (doc/vfdm-gravitational-waves.md, derived at
+ * first order in the perturbations and in sigma/H, the algebra checked by test/test_vfdm_gw.c). H, the
+ * whole eps+ component of h_ij (the paper's ansatz puts -2 sigma_+ eta / H_conf there; eps+ = e1 e1 - e2 e2,
+ * e1 = (cos g k - A)/sin g), obeys H'' + 2 H_conf H' + k^2 H = S with
+ *   S = -(3/4) sin^2 g sigma_A h' - 6 a^2 sin^2 g rho_A (cos(theta) u_T0 - sin(theta) delta_T1):
+ * the shear times the expansion perturbation, and the field's transverse stress in the plane (k, A).
+ * Not included (second order for sourced waves): the shear's and the field's couplings to H itself. The
+ * variables in the regime's form (quasi-static late, where sin and cos are 0). Outside the horizon with the
+ * field as all the dark matter the two terms cancel to 13 % and the result is not reliable there
+ * (vfdm_gw_note). */
+static double vfdm_pt_gw_source(const struct pt_mode *m, int is, const double *state) {
+  const struct vfdm *self = m->ba->data[is];
+  struct vfdm_pt_background b;
+  vfdm_pt_background_at(m, is, &b);
+  double buf[VFDM_N_PT_VARS];
+  const double *u = vfdm_pt_vars(m, is, &b, state, buf);
+  double sigma_A = vfdm_sigma_A(self, m->bg.a, m->bg.var + m->ba->var_offset[is]);
+  return -0.75 * b.sin2_g * sigma_A * m->mt.h_prime -
+         6. * m->bg.a * m->bg.a * b.sin2_g * b.rho * (b.cos_t * u[VFDM_U_T0] - b.sin_t * u[VFDM_DELTA_T1]);
+}
+
+/* species_pt.gw_source_smooth_from: past the cut-off of eq. stiff_trig the field's term is gone and the
+ * shear term follows the expansion */
+static double vfdm_pt_gw_smooth_from(const struct background *ba, int is) {
+  return ((const struct vfdm *)ba->data[is])->tau_past_cutoff;
+}
+
 /* eqs. eq_mov_delta0_L ... eq_mov_delta1_T, in N = ln a there; d/dtau = H_conf d/dN, and the
  * metric sources h' + 8 eta', h' + 4 eta' are d/dtau already. */
 static int vfdm_pt_derivs(const struct pt_mode *m, int is, const double *u, double *du, vf_err *err) {
@@ -969,6 +996,8 @@ static const struct species_pt vfdm_pt = {
     .iso_name = "vfi",
     .iso_initial = vfdm_pt_iso_initial,
     .epoch_derivative = vfdm_pt_epoch_derivative,
+    .gw_source = vfdm_pt_gw_source,
+    .gw_source_smooth_from = vfdm_pt_gw_smooth_from,
 };
 
 /* ---- queries ------------------------------------------------------------------------------- */

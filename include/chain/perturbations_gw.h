@@ -1,0 +1,38 @@
+/* The gravitational waves a scalar mode sources (output = gw; doc/vfdm-gravitational-waves.md), as an
+ * integration of their own after the mode's: while the scalar mode is integrated its source S(tau) is
+ * recorded at the solver's accepted steps (species_pt.gw_source); then
+ *   H'' + 2 conf_H H' + k^2 H = S,   H = H' = 0 at the mode's start,
+ * is integrated with the explicit Dormand-Prince stepper (the wave equation is not stiff) in units of
+ * the wave's own size, up to the hand-over time, after which the free wave's adiabatic invariant is
+ * carried to today. The scalar mode is not touched: its integration does not see the record. */
+#ifndef VF_PERTURBATIONS_GW_H
+#define VF_PERTURBATIONS_GW_H
+
+#include "perturbations_types.h"
+
+/* One thread's record of a mode's source and its wave integrator. */
+struct pt_gw_record {
+  int n, cap;
+  double *x;   /* tau (Mpc), increasing */
+  double *y;   /* per row: S, conf_H, ln a */
+  double *d2y; /* their spline */
+  struct ode_driver *drv;
+};
+
+int pt_gw_record_alloc(struct pt_gw_record *r, vf_err *err);
+void pt_gw_record_free(struct pt_gw_record *r);
+/* A new mode: the record is emptied. */
+void pt_gw_record_reset(struct pt_gw_record *r);
+/* The source S at tau (a repeated or earlier tau is skipped: a regime's first point repeats the last). */
+int pt_gw_record_add(struct pt_gw_record *r, double tau, double S, double conf_H, double a, vf_err *err);
+
+/* The hand-over time of mode k: k tau = gw_wkb_k_tau, and not before the sources are smooth (tau_smooth). */
+double pt_gw_tau_wkb(const struct perturbations *pt, double k, double tau_smooth);
+
+/* Integrates the wave of mode (ia, ik) from the record, fills pt->gw_energy and pt->gw_tau_wkb there and,
+ * with hist, its last two columns (H and H' at every row; after the hand-over the WKB wave plus the
+ * driven part S/k^2). tau_smooth: as pt_gw_tau_wkb. */
+int pt_gw_solve(struct perturbations *pt, struct pt_gw_record *r, int ia, int ik, double tau_smooth,
+                struct pt_history *hist, vf_err *err);
+
+#endif

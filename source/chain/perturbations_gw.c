@@ -1,0 +1,164 @@
+/* The waves a scalar mode sources, integrated after the mode from its recorded source
+ * (include/chain/perturbations_gw.h; the equation and its source: doc/vfdm-gravitational-waves.md).
+ *
+ * Why its own integration: inside the horizon the wave oscillates at k while the scalar mode changes on
+ * the expansion's time; the stiff solver of the scalar mode takes steps long against 1/k there and damps
+ * the wave, its absolute tolerance (set by delta_cdm) is far above a wave of O(sigma/H), and two more
+ * variables in its system change its steps and so the scalar P(k). Here the source S is splined through
+ * the scalar mode's accepted steps (which resolve it: S is made of variables the solver controls), and
+ * the wave equation, which is not stiff, is integrated by Dormand-Prince 5(4) in units of the wave's
+ * size, max |S| min(tau^2, 1/k^2) (the driven solution outside and inside the horizon).
+ *
+ * The hand-over. Once k tau >> 1 and the source changes only on the expansion's time scale, the wave is
+ * H = S/k^2 (the driven part, O((k tau)^-2) corrections) + a free wave H_f. With u = a H_f,
+ * u'' + (k^2 - a''/a) u = 0, and I = u'^2 + k^2 u^2 changes by O(a''/(a k^2)) = O((k tau)^-2): it is
+ * carried to today unchanged (WKB), where (a_0 = 1) the free wave's H'^2 + k^2 H^2 = I up to
+ * O(conf_H_0^2/k^2). A source that changes slowly excites no free wave (adiabatic theorem), so the
+ * hand-over loses only what the source would do later at its own time scale: nothing is lost when it
+ * has died, and for the vector field the time its oscillation is cut off (species_pt.gw_source_smooth_from)
+ * is the latest time its source can still change fast. */
+#include "perturbations_gw.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ode.h"
+#include "spline.h"
+
+enum { GW_S, GW_CONF_H, GW_LN_A, GW_N_COL };
+
+int pt_gw_record_alloc(struct pt_gw_record *r, vf_err *err) {
+  memset(r, 0, sizeof *r);
+  r->cap = 1024;
+  VF_ALLOC(err, r->x, r->cap);
+  VF_ALLOC(err, r->y, (size_t)r->cap * GW_N_COL);
+  VF_ALLOC(err, r->d2y, (size_t)r->cap * GW_N_COL);
+  r->drv = ode_driver_alloc(&ode_dopri5, 2, err);
+  VF_CHECK(err, r->drv != NULL, "cannot allocate the integrator of the sourced waves");
+  return VF_OK;
+}
+
+void pt_gw_record_free(struct pt_gw_record *r) {
+  free(r->x);
+  free(r->y);
+  free(r->d2y);
+  if (r->drv != NULL) ode_driver_free(r->drv);
+  memset(r, 0, sizeof *r);
+}
+
+void pt_gw_record_reset(struct pt_gw_record *r) { r->n = 0; }
+
+int pt_gw_record_add(struct pt_gw_record *r, double tau, double S, double conf_H, double a, vf_err *err) {
+  if (r->n > 0 && tau <= r->x[r->n - 1]) return VF_OK;
+  VF_CHECK(err, isfinite(S), "the source of the sourced waves is %g at tau = %g Mpc", S, tau);
+  if (r->n == r->cap) {
+    int cap = 2 * r->cap;
+    double *x = realloc(r->x, sizeof(double) * cap), *y = x ? realloc(r->y, sizeof(double) * cap * GW_N_COL) : NULL;
+    if (x) r->x = x;
+    if (y) r->y = y;
+    double *d2y = y ? realloc(r->d2y, sizeof(double) * cap * GW_N_COL) : NULL;
+    if (d2y) r->d2y = d2y;
+    VF_CHECK(err, d2y != NULL, "out of memory for the source of the sourced waves (%d times)", r->n);
+    r->cap = cap;
+  }
+  r->x[r->n] = tau;
+  double *row = r->y + (size_t)r->n * GW_N_COL;
+  row[GW_S] = S;
+  row[GW_CONF_H] = conf_H;
+  row[GW_LN_A] = log(a);
+  r->n++;
+  return VF_OK;
+}
+
+double pt_gw_tau_wkb(const struct perturbations *pt, double k, double tau_smooth) {
+  return fmax(pt->pr.gw_wkb_k_tau / k, tau_smooth);
+}
+
+struct wave {
+  const struct pt_gw_record *r;
+  double k2, inv_scale;
+  int hint;
+};
+
+/* (H, H') / scale */
+static int wave_rhs(double tau, const double *y, double *dy, void *params, vf_err *err) {
+  struct wave *w = params;
+  double v[GW_N_COL];
+  VF_TRY(err, spline_eval(w->r->x, w->r->y, w->r->d2y, w->r->n, GW_N_COL, tau, v, &w->hint, err));
+  dy[0] = y[1];
+  dy[1] = v[GW_S] * w->inv_scale - 2. * v[GW_CONF_H] * y[1] - w->k2 * y[0];
+  return VF_OK;
+}
+
+/* The history's last two columns at its rows from index j0 on, after the hand-over at tau_h: the free wave
+ * u = a H_f from (u_h, u'_h) there, plus the driven part S/k^2. */
+static int history_after(const struct pt_gw_record *r, struct pt_history *hist, int j0, double k, double tau_h,
+                         double u_h, double up_h, vf_err *err) {
+  int hint = 0;
+  for (int j = j0; j < hist->n_rows; j++) {
+    double *row = hist->row + (size_t)j * hist->n_col, v[GW_N_COL], dv[GW_N_COL];
+    VF_TRY(err, spline_eval_deriv(r->x, r->y, r->d2y, r->n, GW_N_COL, row[0], v, dv, NULL, &hint, err));
+    double phase = k * (row[0] - tau_h), c = cos(phase), s = sin(phase);
+    double u = u_h * c + up_h / k * s, up = -k * u_h * s + up_h * c, a = exp(v[GW_LN_A]);
+    row[hist->n_col - 2] = u / a + v[GW_S] / (k * k);
+    row[hist->n_col - 1] = (up - v[GW_CONF_H] * u) / a + dv[GW_S] / (k * k);
+  }
+  return VF_OK;
+}
+
+int pt_gw_solve(struct perturbations *pt, struct pt_gw_record *r, int ia, int ik, double tau_smooth,
+                struct pt_history *hist, vf_err *err) {
+  const double k = pt->k[ik], k2 = k * k;
+  const size_t at = (size_t)ia * pt->n_k + ik;
+  VF_CHECK(err, r->n >= 4, "sourced waves: mode k = %g 1/Mpc has %d recorded times", k, r->n);
+  const double tau_end = r->x[r->n - 1], tau_h = fmin(pt_gw_tau_wkb(pt, k, tau_smooth), tau_end);
+  /* handed over before today, or integrated to today: else the invariant is not yet one */
+  VF_CHECK(err, tau_h < tau_end || k * tau_end >= pt->pr.gw_wkb_k_tau || tau_end >= pt->tau_0 * (1. - 1e-9),
+           "output = gw: mode k = %g 1/Mpc ends at tau = %g Mpc (k tau = %g) before today and before its hand-over "
+           "(gw_wkb_k_tau = %g): add 0 to z_pk", k, tau_end, k * tau_end, pt->pr.gw_wkb_k_tau);
+  pt->gw_tau_wkb[at] = tau_h;
+  double scale = 0;
+  for (int i = 0; i < r->n; i++) scale = fmax(scale, fabs(r->y[(size_t)i * GW_N_COL + GW_S]) * fmin(r->x[i] * r->x[i], 1. / k2));
+  int n_before = 0;
+  if (hist != NULL)
+    while (n_before < hist->n_rows && hist->row[(size_t)n_before * hist->n_col] <= tau_h) n_before++;
+  if (scale == 0) { /* nothing sourced (gamma_k = 0, no shear): exactly 0 */
+    pt->gw_energy[at] = 0;
+    for (int j = 0; hist != NULL && j < hist->n_rows; j++)
+      hist->row[(size_t)j * hist->n_col + hist->n_col - 2] = hist->row[(size_t)j * hist->n_col + hist->n_col - 1] = 0;
+    return VF_OK;
+  }
+  VF_TRY(err, spline_init(r->x, r->y, r->n, GW_N_COL, SPLINE_NOT_A_KNOT, r->d2y, err));
+  struct wave w = {.r = r, .k2 = k2, .inv_scale = 1. / scale};
+  struct ode_options opt = ode_default_options();
+  opt.rtol = pt->pr.tol;
+  opt.atol = pt->pr.tol * pt->pr.tol_perturbations_abs_over_rel;
+  double *t_out = NULL, *y_out = NULL;
+  if (n_before > 0) {
+    VF_ALLOC(err, t_out, n_before);
+    y_out = malloc(sizeof(double) * 2 * n_before);
+    if (y_out == NULL) free(t_out);
+    VF_CHECK(err, y_out != NULL, "out of memory for the sourced waves' history");
+    for (int j = 0; j < n_before; j++) t_out[j] = hist->row[(size_t)j * hist->n_col];
+  }
+  double y[2] = {0, 0};
+  int status = ode_driver_integrate(r->drv, 2, wave_rhs, NULL, &w, r->x[0], tau_h, y, &opt, n_before, t_out, y_out,
+                                    NULL, NULL, err);
+  for (int j = 0; status == VF_OK && j < n_before; j++) {
+    hist->row[(size_t)j * hist->n_col + hist->n_col - 2] = y_out[2 * j] * scale;
+    hist->row[(size_t)j * hist->n_col + hist->n_col - 1] = y_out[2 * j + 1] * scale;
+  }
+  free(t_out);
+  free(y_out);
+  VF_TRY(err, status);
+  /* the free wave at the hand-over */
+  double v[GW_N_COL], dv[GW_N_COL];
+  int hint = 0;
+  VF_TRY(err, spline_eval_deriv(r->x, r->y, r->d2y, r->n, GW_N_COL, tau_h, v, dv, NULL, &hint, err));
+  double Hf = y[0] * scale - v[GW_S] / k2, Hf_p = y[1] * scale - dv[GW_S] / k2, a = exp(v[GW_LN_A]);
+  double u = a * Hf, up = a * (Hf_p + v[GW_CONF_H] * Hf);
+  pt->gw_energy[at] = up * up + k2 * u * u;
+  if (hist != NULL) VF_TRY(err, history_after(r, hist, n_before, k, tau_h, u, up, err));
+  return VF_OK;
+}
