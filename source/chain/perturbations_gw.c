@@ -6,12 +6,15 @@
  * the wave, its absolute tolerance (set by delta_cdm) is far above a wave of O(sigma/H), and two more
  * variables in its system change its steps and so the scalar P(k). Here the source S is splined through
  * the scalar mode's accepted steps (which resolve it: S is made of variables the solver controls), and
- * the wave equation, which is not stiff, is integrated by Dormand-Prince 5(4) in units of the wave's
- * size, max |S| min(tau^2, 1/k^2) (the driven solution outside and inside the horizon).
+ * the wave equation, which is not stiff, is integrated by Dormand-Prince 5(4) for u = a H,
+ *   u'' + (k^2 - a''/a) u = a S,   a''/a = conf_H' + conf_H^2,
+ * whose free wave keeps its size inside the horizon (H's falls as 1/a: with a fixed absolute tolerance
+ * the late wave drifted, by 13x in energy at k = 0.05/Mpc), in units of the wave's size,
+ * max |a S| min(tau^2, 1/k^2) (the driven solution outside and inside the horizon).
  *
  * The hand-over. Once k tau >> 1 and the source changes only on the expansion's time scale, the wave is
- * H = S/k^2 (the driven part, O((k tau)^-2) corrections) + a free wave H_f. With u = a H_f,
- * u'' + (k^2 - a''/a) u = 0, and I = u'^2 + k^2 u^2 changes by O(a''/(a k^2)) = O((k tau)^-2): it is
+ * u = a S/k^2 (the driven part, O((k tau)^-2) corrections) + a free wave u_f = a H_f with
+ * u_f'' + (k^2 - a''/a) u_f = 0, and I = u_f'^2 + k^2 u_f^2 changes by O(a''/(a k^2)) = O((k tau)^-2): it is
  * carried to today unchanged (WKB), where (a_0 = 1) the free wave's H'^2 + k^2 H^2 = I up to
  * O(conf_H_0^2/k^2). A source that changes slowly excites no free wave (adiabatic theorem), so the
  * hand-over loses only what the source would do later at its own time scale: nothing is lost when it
@@ -81,18 +84,30 @@ struct wave {
   int hint;
 };
 
-/* (H, H') / scale */
+/* (u, u') / scale */
 static int wave_rhs(double tau, const double *y, double *dy, void *params, vf_err *err) {
   struct wave *w = params;
-  double v[GW_N_COL];
-  VF_TRY(err, spline_eval(w->r->x, w->r->y, w->r->d2y, w->r->n, GW_N_COL, tau, v, &w->hint, err));
+  double v[GW_N_COL], dv[GW_N_COL];
+  VF_TRY(err, spline_eval_deriv(w->r->x, w->r->y, w->r->d2y, w->r->n, GW_N_COL, tau, v, dv, NULL, &w->hint, err));
+  double a = exp(v[GW_LN_A]), app_over_a = dv[GW_CONF_H] + v[GW_CONF_H] * v[GW_CONF_H];
   dy[0] = y[1];
-  dy[1] = v[GW_S] * w->inv_scale - 2. * v[GW_CONF_H] * y[1] - w->k2 * y[0];
+  dy[1] = a * v[GW_S] * w->inv_scale - (w->k2 - app_over_a) * y[0];
+  return VF_OK;
+}
+
+/* H, H' from u, u' at tau */
+static int wave_H(const struct pt_gw_record *r, double tau, double u, double up, double *H, double *Hp, int *hint,
+                  vf_err *err) {
+  double v[GW_N_COL];
+  VF_TRY(err, spline_eval(r->x, r->y, r->d2y, r->n, GW_N_COL, tau, v, hint, err));
+  double a = exp(v[GW_LN_A]);
+  *H = u / a;
+  *Hp = (up - v[GW_CONF_H] * u) / a;
   return VF_OK;
 }
 
 /* The history's last two columns at its rows from index j0 on, after the hand-over at tau_h: the free wave
- * u = a H_f from (u_h, u'_h) there, plus the driven part S/k^2. */
+ * u_f from (u_h, u'_h) there, plus the driven part S/k^2. */
 static int history_after(const struct pt_gw_record *r, struct pt_history *hist, int j0, double k, double tau_h,
                          double u_h, double up_h, vf_err *err) {
   int hint = 0;
@@ -119,7 +134,10 @@ int pt_gw_solve(struct perturbations *pt, struct pt_gw_record *r, int ia, int ik
            "(gw_wkb_k_tau = %g): add 0 to z_pk", k, tau_end, k * tau_end, pt->pr.gw_wkb_k_tau);
   pt->gw_tau_wkb[at] = tau_h;
   double scale = 0;
-  for (int i = 0; i < r->n; i++) scale = fmax(scale, fabs(r->y[(size_t)i * GW_N_COL + GW_S]) * fmin(r->x[i] * r->x[i], 1. / k2));
+  for (int i = 0; i < r->n; i++) {
+    const double *row = r->y + (size_t)i * GW_N_COL;
+    scale = fmax(scale, fabs(exp(row[GW_LN_A]) * row[GW_S]) * fmin(r->x[i] * r->x[i], 1. / k2));
+  }
   int n_before = 0;
   if (hist != NULL)
     while (n_before < hist->n_rows && hist->row[(size_t)n_before * hist->n_col] <= tau_h) n_before++;
@@ -145,19 +163,21 @@ int pt_gw_solve(struct perturbations *pt, struct pt_gw_record *r, int ia, int ik
   double y[2] = {0, 0};
   int status = ode_driver_integrate(r->drv, 2, wave_rhs, NULL, &w, r->x[0], tau_h, y, &opt, n_before, t_out, y_out,
                                     NULL, NULL, err);
+  int hint = 0;
   for (int j = 0; status == VF_OK && j < n_before; j++) {
-    hist->row[(size_t)j * hist->n_col + hist->n_col - 2] = y_out[2 * j] * scale;
-    hist->row[(size_t)j * hist->n_col + hist->n_col - 1] = y_out[2 * j + 1] * scale;
+    double *row = hist->row + (size_t)j * hist->n_col;
+    status = wave_H(r, t_out[j], y_out[2 * j] * scale, y_out[2 * j + 1] * scale, row + hist->n_col - 2,
+                    row + hist->n_col - 1, &hint, err);
   }
   free(t_out);
   free(y_out);
   VF_TRY(err, status);
   /* the free wave at the hand-over */
   double v[GW_N_COL], dv[GW_N_COL];
-  int hint = 0;
+  hint = 0;
   VF_TRY(err, spline_eval_deriv(r->x, r->y, r->d2y, r->n, GW_N_COL, tau_h, v, dv, NULL, &hint, err));
-  double Hf = y[0] * scale - v[GW_S] / k2, Hf_p = y[1] * scale - dv[GW_S] / k2, a = exp(v[GW_LN_A]);
-  double u = a * Hf, up = a * (Hf_p + v[GW_CONF_H] * Hf);
+  double a = exp(v[GW_LN_A]);
+  double u = y[0] * scale - a * v[GW_S] / k2, up = y[1] * scale - a * (v[GW_CONF_H] * v[GW_S] + dv[GW_S]) / k2;
   pt->gw_energy[at] = up * up + k2 * u * u;
   if (hist != NULL) VF_TRY(err, history_after(r, hist, n_before, k, tau_h, u, up, err));
   return VF_OK;
