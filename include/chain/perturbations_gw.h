@@ -23,7 +23,7 @@ int pt_gw_record_alloc(struct pt_gw_record *r, vf_err *err);
 void pt_gw_record_free(struct pt_gw_record *r);
 /* A new mode: the record is emptied. */
 void pt_gw_record_reset(struct pt_gw_record *r);
-/* The source S at tau (a repeated or earlier tau is skipped: a regime's first point repeats the last). */
+/* The source S at tau, in any order (sorted, and repeated times dropped, by pt_gw_solve). */
 int pt_gw_record_add(struct pt_gw_record *r, double tau, double S, double conf_H, double a, vf_err *err);
 
 /* The hand-over time of mode k: k tau = gw_wkb_k_tau, and not before the sources are smooth (tau_smooth). */

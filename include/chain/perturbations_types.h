@@ -66,6 +66,8 @@ struct pt_precision {
   /* the waves the scalar modes source (output = gw, perturbations_gw.c) */
   double gw_wkb_k_tau;                      /* carried to today by their adiabatic invariant from
                                                this k tau (and once the sources are smooth) */
+  double gw_points_per_period;              /* their source read this often in its own oscillation
+                                               (species_pt.gw_source_frequency) */
 };
 
 /* `tensor method`: the photons alone (no neutrino stress: a test of its damping), or every species

@@ -26,6 +26,10 @@ struct gw_spectrum {
   double omega_A_max;   /* the largest |sigma_A| / (4 conf_H) of the background: the field's share
                            before it oscillates, which sets the first-order source's reliability */
   int unreliable;       /* omega_A_max > GW_OMEGA_A_RELIABLE (the note of spectra_gw_note) */
+  double tau_smooth;    /* Mpc: from here the source is smooth (species_pt.gw_source_smooth_from: the field's
+                           oscillation cut off) */
+  double k_oscillating; /* 1/Mpc: modes above, k tau_smooth > GW_K_TAU_OSC_MAX, saw the field oscillate near or
+                           inside the horizon (the note) */
 };
 
 /* Modes that are waves today: k tau_0 at least this (the invariant is H'^2 + k^2 H^2 to O((k tau_0)^-2)) */
@@ -34,6 +38,13 @@ struct gw_spectrum {
  * neglected O(Omega_A^2) terms change H by about -17 Omega_A (measured slope 0.968 at Omega_A = 0.0019),
  * 10 % at this share. */
 #define GW_OMEGA_A_RELIABLE 0.006
+
+/* Before its cut-off the field's oscillation makes the source swing at 2 m a with ~300x the smooth source's size,
+ * which the wave feels once k tau is not small: the result then follows the spline of the source through the
+ * scalar mode's steps and the cut-off's switch (measured at 1e-24 eV, Omega_vf = 0.26: factors up to 4 between
+ * tol_perturbations_integration 3e-6 and 1e-8 for k tau_smooth > 0.5; 6-8 % at 0.1 - 0.5; 1e-18 eV, all modes
+ * k tau_smooth < 0.1: 0.03 % mean, 0.3 % max). */
+#define GW_K_TAU_OSC_MAX 0.1
 
 /* Zeroed struct when pt->gw is 0. */
 int spectra_gw_init(struct gw_spectrum *gw, const struct perturbations *pt, const struct background *ba,

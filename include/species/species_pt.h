@@ -191,6 +191,10 @@ struct species_pt {
   /* The time (Mpc) from which that term changes only as fast as the expansion (no oscillation of its
    * own): the waves are handed to their adiabatic invariant no earlier. NULL: from the start. */
   double (*gw_source_smooth_from)(const struct background *ba, int is);
+  /* The angular frequency (1/Mpc) at which that term oscillates at m->tau, 0 when it does not (the field
+   * before its cut-off): the term is then also read between the steps, at gw_points_per_period points per
+   * period of the solver's dense output. NULL: never. */
+  double (*gw_source_frequency)(const struct pt_mode *m, int is);
 };
 
 /* Spatial curvature in the scalar hierarchies (Tram & Lesgourgues 2013, Lesgourgues & Tram 2014):

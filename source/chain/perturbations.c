@@ -56,6 +56,7 @@ static void precision_defaults(struct pt_precision *pr) {
   pr->tensor_tau_points_per_period = 3;
   pr->tensor_k_step_rs = 0.035;
   pr->gw_wkb_k_tau = 100; /* the invariant's error there: O((k tau)^-2) = 1e-4 */
+  pr->gw_points_per_period = 32; /* a cubic spline's error there: 2e-5 of the swing */
 }
 
 static int read_positive(struct ini *ini, const char *key, double *value, vf_err *err) {
@@ -112,6 +113,7 @@ static int read_precision(struct pt_precision *pr, struct ini *ini, vf_err *err)
       {"tensor_tau_points_per_period", &pr->tensor_tau_points_per_period},
       {"tensor_k_step_rs", &pr->tensor_k_step_rs},
       {"gw_wkb_k_tau", &pr->gw_wkb_k_tau},
+      {"gw_points_per_period", &pr->gw_points_per_period},
   };
   for (size_t i = 0; i < sizeof reals / sizeof reals[0]; i++)
     VF_TRY(err, read_positive(ini, reals[i].key, reals[i].value, err));

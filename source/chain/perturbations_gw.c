@@ -31,6 +31,11 @@
 
 enum { GW_S, GW_CONF_H, GW_LN_A, GW_N_COL };
 
+static int by_tau(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
 int pt_gw_record_alloc(struct pt_gw_record *r, vf_err *err) {
   memset(r, 0, sizeof *r);
   r->cap = 1024;
@@ -53,7 +58,6 @@ void pt_gw_record_free(struct pt_gw_record *r) {
 void pt_gw_record_reset(struct pt_gw_record *r) { r->n = 0; }
 
 int pt_gw_record_add(struct pt_gw_record *r, double tau, double S, double conf_H, double a, vf_err *err) {
-  if (r->n > 0 && tau <= r->x[r->n - 1]) return VF_OK;
   VF_CHECK(err, isfinite(S), "the source of the sourced waves is %g at tau = %g Mpc", S, tau);
   if (r->n == r->cap) {
     int cap = 2 * r->cap;
@@ -71,6 +75,31 @@ int pt_gw_record_add(struct pt_gw_record *r, double tau, double S, double conf_H
   row[GW_CONF_H] = conf_H;
   row[GW_LN_A] = log(a);
   r->n++;
+  return VF_OK;
+}
+
+/* by tau, once each (the steps' and the dense outputs' times arrive interleaved) */
+static int record_sort(struct pt_gw_record *r, vf_err *err) {
+  int sorted = 1;
+  for (int i = 1; i < r->n && sorted; i++) sorted = r->x[i] > r->x[i - 1];
+  if (sorted) return VF_OK;
+  double *row;
+  VF_ALLOC(err, row, (size_t)r->n * (GW_N_COL + 1));
+  for (int i = 0; i < r->n; i++) {
+    row[(size_t)i * (GW_N_COL + 1)] = r->x[i];
+    memcpy(row + (size_t)i * (GW_N_COL + 1) + 1, r->y + (size_t)i * GW_N_COL, sizeof(double) * GW_N_COL);
+  }
+  qsort(row, (size_t)r->n, sizeof(double) * (GW_N_COL + 1), by_tau);
+  int n = 0;
+  for (int i = 0; i < r->n; i++) {
+    const double *p = row + (size_t)i * (GW_N_COL + 1);
+    if (n > 0 && p[0] <= r->x[n - 1]) continue;
+    r->x[n] = p[0];
+    memcpy(r->y + (size_t)n * GW_N_COL, p + 1, sizeof(double) * GW_N_COL);
+    n++;
+  }
+  r->n = n;
+  free(row);
   return VF_OK;
 }
 
@@ -126,6 +155,7 @@ int pt_gw_solve(struct perturbations *pt, struct pt_gw_record *r, int ia, int ik
                 struct pt_history *hist, vf_err *err) {
   const double k = pt->k[ik], k2 = k * k;
   const size_t at = (size_t)ia * pt->n_k + ik;
+  VF_TRY(err, record_sort(r, err));
   VF_CHECK(err, r->n >= 4, "sourced waves: mode k = %g 1/Mpc has %d recorded times", k, r->n);
   const double tau_end = r->x[r->n - 1], tau_h = fmin(pt_gw_tau_wkb(pt, k, tau_smooth), tau_end);
   /* handed over before today, or integrated to today: else the invariant is not yet one */

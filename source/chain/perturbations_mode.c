@@ -10,6 +10,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "constants.h"
 #include "ode.h"
 #include "perturbations_gw.h"
 #include "perturbations_mode.h"
@@ -32,6 +33,10 @@ struct pt_mode_workspace {
   double last_row_tau;
   int gw;                 /* output = gw: the source of the waves is recorded (perturbations_gw.h) */
   struct pt_gw_record gw_record;
+  /* a piece's output times: the stage's (kind = their index) and, with gw, the times the waves' oscillating
+   * source is read between the steps (kind = -1) */
+  double *t_out;
+  int *kind, cap_out;
 };
 
 int pt_workspace_alloc(const struct perturbations *pt, struct pt_mode_workspace **out, vf_err *err) {
@@ -47,6 +52,9 @@ int pt_workspace_alloc(const struct perturbations *pt, struct pt_mode_workspace 
   VF_ALLOC(err, w->ya, n);
   VF_ALLOC(err, w->atol, n);
   VF_ALLOC(err, w->y_out, (size_t)pt->n_out * n);
+  w->cap_out = pt->n_out;
+  VF_ALLOC(err, w->t_out, w->cap_out);
+  VF_ALLOC(err, w->kind, w->cap_out);
   w->drv = ode_driver_alloc(&ode_ndf15, n, err);
   VF_CHECK(err, w->drv != NULL, "cannot allocate the stiff integrator for %d variables", n);
   w->drv_ex = ode_driver_alloc(&ode_dopri5, n, err);
@@ -66,6 +74,8 @@ void pt_workspace_free(struct pt_mode_workspace *w) {
   free(w->ya);
   free(w->atol);
   free(w->y_out);
+  free(w->t_out);
+  free(w->kind);
   if (w->drv != NULL) ode_driver_free(w->drv);
   if (w->drv_ex != NULL) ode_driver_free(w->drv_ex);
   pt_gw_record_free(&w->gw_record);
@@ -394,6 +404,48 @@ static int step_observer(double tau, const double *ya, const double *dya, void *
   return VF_OK;
 }
 
+/* One more output time of the piece. */
+static int add_output(struct pt_mode_workspace *w, int *n, double t, int kind, vf_err *err) {
+  if (*n == w->cap_out) {
+    int cap = 2 * w->cap_out + 64;
+    double *t_out = realloc(w->t_out, sizeof(double) * cap);
+    if (t_out != NULL) w->t_out = t_out;
+    int *k = t_out != NULL ? realloc(w->kind, sizeof(int) * cap) : NULL;
+    if (k != NULL) w->kind = k;
+    double *y_out = k != NULL ? realloc(w->y_out, sizeof(double) * cap * w->pt->n_y) : NULL;
+    VF_CHECK(err, y_out != NULL, "out of memory for %d output times", cap);
+    w->y_out = y_out;
+    w->cap_out = cap;
+  }
+  w->t_out[*n] = t;
+  w->kind[(*n)++] = kind;
+  return VF_OK;
+}
+
+/* The output times in (t_a, t_b]: the stage's iz0 .. iz-1, merged with, for the waves, gw_points_per_period
+ * times per period of their source's own oscillation (species_pt.gw_source_frequency) where it has one. Dense
+ * outputs: the steps are those of a run without them. */
+static int output_times(struct pt_mode_workspace *w, double t_a, double t_b, int iz0, int iz, int *n_out, vf_err *err) {
+  const struct perturbations *pt = w->pt;
+  *n_out = 0;
+  int j = iz0;
+  for (double t = t_a; w->gw;) {
+    VF_TRY(err, set_time(w, t, err));
+    double omega = 0;
+    for (int s = 0; s < w->ba->n_species; s++) {
+      const struct species_pt *spt = w->ba->type[s]->pt;
+      if (spt != NULL && spt->gw_source_frequency != NULL) omega = fmax(omega, spt->gw_source_frequency(&w->m, s));
+    }
+    if (omega <= 0) break;
+    t += 2. * VF_PI / (pt->pr.gw_points_per_period * omega);
+    if (t >= t_b) break;
+    for (; j < iz && pt->tau_out[j] <= t; j++) VF_TRY(err, add_output(w, n_out, pt->tau_out[j], j, err));
+    VF_TRY(err, add_output(w, n_out, t, -1, err));
+  }
+  for (; j < iz; j++) VF_TRY(err, add_output(w, n_out, pt->tau_out[j], j, err));
+  return VF_OK;
+}
+
 /* ---- times ---- */
 
 /* First tau in [lo, hi] where pred becomes false, by bisection in ln tau (pred(lo) true, pred(hi)
@@ -645,15 +697,22 @@ int pt_mode_solve(struct perturbations *pt, const struct background *ba, const s
      * explicit stepper is cheaper there, above all on the fields' oscillations before the
      * cut-off, where the NDF drop to low order and take many small steps */
     struct ode_driver *drv = m->ap.tca ? w->drv_ex : w->drv;
-    if (ode_driver_integrate(drv, w->n_active, active_rhs, NULL, w, t_a, t_b, w->ya, &opt, iz - iz0,
-                             pt->tau_out + iz0, w->y_out, hist != NULL || w->gw ? step_observer : NULL, NULL,
-                             err) != VF_OK)
+    int n_out;
+    VF_TRY(err, output_times(w, t_a, t_b, iz0, iz, &n_out, err));
+    if (ode_driver_integrate(drv, w->n_active, active_rhs, NULL, w, t_a, t_b, w->ya, &opt, n_out, w->t_out, w->y_out,
+                             hist != NULL || w->gw ? step_observer : NULL, NULL, err) != VF_OK)
       return mode_error(w, t_a, t_b, err);
-    for (int j = iz0; j < iz; j++) {
+    for (int i = 0; i < n_out; i++) {
       memcpy(w->y_tmp, w->y, (size_t)pt->n_y * sizeof(double));
-      expand(w, w->y_out + (size_t)(j - iz0) * w->n_active, w->y_tmp);
-      VF_TRY(err, set_time(w, pt->tau_out[j], err));
-      int out = pt->out_index[j];
+      expand(w, w->y_out + (size_t)i * w->n_active, w->y_tmp);
+      VF_TRY(err, set_time(w, w->t_out[i], err));
+      if (w->kind[i] < 0) { /* the waves' source between the steps */
+        struct pt_fluid tot;
+        metric(w, w->y_tmp, &tot);
+        VF_TRY(err, gw_record(w, w->y_tmp, err));
+        continue;
+      }
+      int out = pt->out_index[w->kind[i]];
       if (out >= 0) {
         double *dst = pt->samples + (((size_t)ia * pt->n_k + ik) * pt->n_z + out) * pt->sl.n;
         transfer_row(w, w->y_tmp, dst);

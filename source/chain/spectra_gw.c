@@ -96,6 +96,11 @@ int spectra_gw_init(struct gw_spectrum *gw, const struct perturbations *pt, cons
   }
   VF_TRY(err, omega_A_max(ba, &gw->omega_A_max, err));
   gw->unreliable = gw->omega_A_max > GW_OMEGA_A_RELIABLE;
+  for (int s = 0; s < ba->n_species; s++) {
+    const struct species_pt *spt = ba->type[s]->pt;
+    if (spt != NULL && spt->gw_source_smooth_from != NULL) gw->tau_smooth = fmax(gw->tau_smooth, spt->gw_source_smooth_from(ba, s));
+  }
+  gw->k_oscillating = gw->tau_smooth > 0 ? GW_K_TAU_OSC_MAX / gw->tau_smooth : HUGE_VAL;
   return VF_OK;
 }
 
@@ -109,10 +114,21 @@ void spectra_gw_free(struct gw_spectrum *gw) {
 }
 
 void spectra_gw_note(const struct gw_spectrum *gw, char *buf, size_t size) {
-  if (!gw->unreliable) {
-    buf[0] = 0;
-    return;
+  buf[0] = 0;
+  if (gw->n_k > 0 && gw->k[gw->n_k - 1] > gw->k_oscillating) {
+    int n = snprintf(buf, size,
+                     "note: output = gw: the modes above k = %.3g 1/Mpc (k tau > %g at tau = %.3g Mpc, where the field's "
+                     "oscillation is cut off, vf_theta_cutoff) saw it oscillate near or inside the horizon: their Omega_GW "
+                     "depends on the integration's tolerance (factors of a few at 1e-24 eV) and is not reliable.",
+                     gw->k_oscillating, GW_K_TAU_OSC_MAX, gw->tau_smooth);
+    if (n < 0 || (size_t)n >= size || !gw->unreliable) return;
+    buf += n;
+    size -= (size_t)n;
+    snprintf(buf, size, "\n");
+    buf += 1;
+    size -= 1;
   }
+  if (!gw->unreliable) return;
   snprintf(buf, size,
            "note: output = gw: the field's share before it oscillates is %.3g (|sigma_A| / 4 conf_H) > %g: the first-order "
            "source (first order in sigma/H, doc/vfdm-gravitational-waves.md) cancels to 13 %% outside the horizon and its "
@@ -134,7 +150,10 @@ int spectra_gw_write(const struct gw_spectrum *gw, const char *path, int headers
                    "# h_c = sqrt(6 Omega_GW) H_0 / k. Modes with k tau_0 >= %g; handed to the adiabatic invariant by\n"
                    "# tau = %.4g Mpc at the latest. Field's share before its oscillation: %.3g.\n",
             GW_K_TAU0_MIN, gw->tau_wkb_max, gw->omega_A_max);
-    if (note[0]) fprintf(out.f, "# %s\n", note);
+    for (char *line = note, *end; note[0] && line != NULL; line = end ? end + 1 : NULL) {
+      end = strchr(line, '\n');
+      fprintf(out.f, "# %.*s\n", end ? (int)(end - line) : (int)strlen(line), line);
+    }
     fprintf(out.f, "#");
     int c = 1;
     outfile_title(out.f, c++, "k [1/Mpc]");

@@ -879,6 +879,16 @@ static double vfdm_pt_gw_smooth_from(const struct background *ba, int is) {
   return ((const struct vfdm *)ba->data[is])->tau_past_cutoff;
 }
 
+/* species_pt.gw_source_frequency: theta' = conf_H (sin theta + y) (eq. background_system_of_eqs) until the
+ * cut-off, whose source (both terms) oscillates with theta */
+static double vfdm_pt_gw_frequency(const struct pt_mode *m, int is) {
+  const struct vfdm *self = m->ba->data[is];
+  if (m->tau >= self->tau_past_cutoff) return 0.;
+  struct vfdm_pt_background b;
+  vfdm_pt_background_at(m, is, &b);
+  return fabs(m->bg.conf_H * (b.sin_t + b.y));
+}
+
 /* eqs. eq_mov_delta0_L ... eq_mov_delta1_T, in N = ln a there; d/dtau = H_conf d/dN, and the
  * metric sources h' + 8 eta', h' + 4 eta' are d/dtau already. */
 static int vfdm_pt_derivs(const struct pt_mode *m, int is, const double *u, double *du, vf_err *err) {
@@ -998,6 +1008,7 @@ static const struct species_pt vfdm_pt = {
     .epoch_derivative = vfdm_pt_epoch_derivative,
     .gw_source = vfdm_pt_gw_source,
     .gw_source_smooth_from = vfdm_pt_gw_smooth_from,
+    .gw_source_frequency = vfdm_pt_gw_frequency,
 };
 
 /* ---- queries ------------------------------------------------------------------------------- */
