@@ -749,6 +749,23 @@ cdef class Class:
         dpk = np.array([self.c.ed.dpk[i] for i in range(n * na)]).reshape(na, n)
         return k, pk, dpk
 
+    def gw(self):
+        """The gravitational waves the scalar modes source (output = gw; doc/vfdm-gravitational-waves.md), today:
+        a dict of arrays 'k' (1/Mpc), 'f' (Hz), 'Omega_GW' (per ln k, averaged over the directions of k), 'h_c',
+        'Omega_GW_gamma' [gamma_k index, k] and 'gamma_k' (radians), and 'note' (where it is not reliable, or '')."""
+        if self.c.stage == 0 or self.c.gw.k == NULL:
+            raise CosmoSevereError("gw: add gw to 'output' (with a vector field, Omega_vf > 0, in Bianchi I)")
+        n, na = self.c.gw.n_k, self.c.gw.n_angles
+        cdef char note[2048]
+        C.spectra_gw_note(&self.c.gw, note, sizeof(note))
+        return {"k": np.array([self.c.gw.k[i] for i in range(n)]),
+                "f": np.array([self.c.gw.f_hz[i] for i in range(n)]),
+                "Omega_GW": np.array([self.c.gw.omega_iso[i] for i in range(n)]),
+                "h_c": np.array([self.c.gw.h_c[i] for i in range(n)]),
+                "Omega_GW_gamma": np.array([self.c.gw.omega[i] for i in range(n * na)]).reshape(na, n),
+                "gamma_k": np.array([self.c.gw.gamma_k[i] for i in range(na)]),
+                "note": note.decode()}
+
     def pk_lin(self, k, z, gamma_k=None):
         """The linear P(k, gamma_k, z) in Mpc^3, whatever 'non_linear' is."""
         return self._pk_grid(k, z, gamma_k, 0, 0)

@@ -188,8 +188,24 @@ cdef extern from "epoch_derivative.h":
         double *pk
         double *dpk
 
+cdef extern from "spectra_gw.h":
+    struct gw_spectrum:
+        int n_k
+        int n_angles
+        double gamma_k[64]
+        double *k
+        double *f_hz
+        double *omega
+        double *omega_iso
+        double *h_c
+        double omega_A_max
+        int unreliable
+        double k_oscillating
+    void spectra_gw_note(const gw_spectrum *gw, char *buf, size_t size)
+
 cdef extern from "cosmology.h":
     struct cosmology:
+        gw_spectrum gw
         epoch_derivative ed
         cl_angles cla
         cl_options co
