@@ -195,7 +195,7 @@ static int read_output(struct perturbations *pt, struct ini *ini, vf_err *err) {
   }
   VF_CHECK(err, pt->has_scalars || pt->has_tensors, "%s: give s, t or both", ini_where(ini, "modes", where, sizeof where));
   VF_CHECK(err, pt->has_scalars || !(pt->output & (PT_OUT_MPK | PT_OUT_MTK | PT_OUT_VTK | PT_OUT_LCL | PT_OUT_GW)),
-           "%s: mPk, mTk, vTk, lCl and gw come from the scalar modes: add s to 'modes' or keep tCl, pCl in 'output'",
+           "%s: mPk, mTk, vTk and lCl come from the scalar modes (gw too): add s to 'modes' or keep tCl, pCl in 'output'",
            ini_where(ini, "modes", where, sizeof where));
   pt->l_max_tensors = 500;
   VF_TRY(err, ini_get_int(ini, "l_max_tensors", &pt->l_max_tensors, &found, err));
