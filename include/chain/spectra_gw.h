@@ -40,10 +40,10 @@ struct gw_spectrum {
 #define GW_OMEGA_A_RELIABLE 0.006
 
 /* Before its cut-off the field's oscillation makes the source swing at 2 m a with ~300x the smooth source's size,
- * which the wave feels once k tau is not small: the result then follows the spline of the source through the
- * scalar mode's steps and the cut-off's switch (measured at 1e-24 eV, Omega_vf = 0.26: factors up to 4 between
- * tol_perturbations_integration 3e-6 and 1e-8 for k tau_smooth > 0.5; 6-8 % at 0.1 - 0.5; 1e-18 eV, all modes
- * k tau_smooth < 0.1: 0.03 % mean, 0.3 % max). */
+ * which the wave feels once k tau is not small: the result then follows how well the scalar mode tracks the
+ * oscillation. Omega_GW between tol_perturbations_integration 3e-6 and 1e-8 (k <= 1 h/Mpc, gamma_k = pi/2):
+ * 1e-24 eV, all the dark matter, 6 % mean, 127 % at single modes with k tau_smooth = 4 - 11, a few % below 2;
+ * 1e-22 eV 0.2 % / 4 %; 1e-26 eV (Omega_vf = 0.01) 0.4 % / 9 %; 1e-18 eV (every k tau_smooth < 0.1) 0.04 % / 0.8 %. */
 #define GW_K_TAU_OSC_MAX 0.1
 
 /* Zeroed struct when pt->gw is 0. */
