@@ -10,7 +10,9 @@
 #include <string.h>
 #include <strings.h>
 
+#include "constants.h"
 #include "ode.h"
+#include "perturbations_gw.h"
 #include "perturbations_mode.h"
 #include "photon_baryon.h"
 
@@ -32,6 +34,12 @@ struct pt_mode_workspace {
   int ic_mode;            /* the initial mode being integrated: 0 the adiabatic one, 1 + i the unit isocurvature
                              mode pt->ic_iso[i] (pt_mode_solve) */
   double *acc;            /* with isocurvature modes: the weighted sum of their samples and sources */
+  int gw;                 /* output = gw: the source of the waves is recorded (perturbations_gw.h) */
+  struct pt_gw_record gw_record;
+  /* a piece's output times: the stage's (kind = their index) and, with gw, the times the waves' oscillating
+   * source is read between the steps (kind = -1) */
+  double *t_out;
+  int *kind, cap_out;
 };
 
 /* the doubles one mode writes: its samples (which = 0) or its line-of-sight sources (1) */
@@ -54,10 +62,15 @@ int pt_workspace_alloc(const struct perturbations *pt, struct pt_mode_workspace 
   VF_ALLOC(err, w->atol, n);
   VF_ALLOC(err, w->y_out, (size_t)pt->n_out * n);
   if (pt->n_ic_iso > 0) VF_ALLOC(err, w->acc, (size_t)pt->n_comp * (mode_slice_size(pt, 0) + mode_slice_size(pt, 1)));
+  w->cap_out = pt->n_out;
+  VF_ALLOC(err, w->t_out, w->cap_out);
+  VF_ALLOC(err, w->kind, w->cap_out);
   w->drv = ode_driver_alloc(&ode_ndf15, n, err);
   VF_CHECK(err, w->drv != NULL, "cannot allocate the stiff integrator for %d variables", n);
   w->drv_ex = ode_driver_alloc(&ode_dopri5, n, err);
   VF_CHECK(err, w->drv_ex != NULL, "cannot allocate the explicit integrator for %d variables", n);
+  w->gw = pt->gw;
+  if (w->gw) VF_TRY(err, pt_gw_record_alloc(&w->gw_record, err));
   return VF_OK;
 }
 
@@ -72,8 +85,11 @@ void pt_workspace_free(struct pt_mode_workspace *w) {
   free(w->atol);
   free(w->y_out);
   free(w->acc);
+  free(w->t_out);
+  free(w->kind);
   if (w->drv != NULL) ode_driver_free(w->drv);
   if (w->drv_ex != NULL) ode_driver_free(w->drv_ex);
+  pt_gw_record_free(&w->gw_record);
   free(w);
 }
 
@@ -315,7 +331,7 @@ static void source_row(struct pt_mode_workspace *w, const double *y, double g, d
 static int history_setup(struct pt_mode_workspace *w, vf_err *err) {
   struct pt_history *h = w->hist;
   const struct background *ba = w->ba;
-  int n = 4;
+  int n = w->gw ? 6 : 4;
   for (int s = 0; s < ba->n_species; s++)
     if (ba->type[s]->pt != NULL) n += ba->type[s]->pt->n_columns();
   h->n_col = n;
@@ -333,43 +349,111 @@ static int history_setup(struct pt_mode_workspace *w, vf_err *err) {
   }
   snprintf(h->col_name[c++], sizeof h->col_name[0], "psi");
   snprintf(h->col_name[c++], sizeof h->col_name[0], "phi");
-  w->last_row_tau = -1;
+  if (w->gw) { /* filled by pt_gw_solve after the mode */
+    snprintf(h->col_name[c++], sizeof h->col_name[0], "H_plus_gw");
+    snprintf(h->col_name[c++], sizeof h->col_name[0], "H_plus_prime_gw");
+  }
   return VF_OK;
 }
 
-/* Observer: one row of the perturbation file per accepted step. */
-static int history_observer(double tau, const double *ya, const double *dya, void *params, vf_err *err) {
-  (void)dya;
-  struct pt_mode_workspace *w = params;
+/* One row of the perturbation file at the current time (w->m set for the state y). */
+static int history_row(struct pt_mode_workspace *w, const double *y, vf_err *err) {
   struct pt_history *h = w->hist;
-  if (tau <= w->last_row_tau) return VF_OK; /* the first point of a regime repeats the last row */
-  w->last_row_tau = tau;
   if (h->n_rows == h->cap_rows) {
     double *grown = realloc(h->row, (size_t)2 * h->cap_rows * h->n_col * sizeof(double));
     VF_CHECK(err, grown != NULL, "out of memory for the perturbation history (%d rows)", h->n_rows);
     h->row = grown;
     h->cap_rows *= 2;
   }
-  memcpy(w->y_tmp, w->y, (size_t)w->pt->n_y * sizeof(double));
-  expand(w, ya, w->y_tmp);
-  VF_TRY(err, set_time(w, tau, err));
-  struct pt_fluid tot;
-  metric(w, w->y_tmp, &tot);
   const struct background *ba = w->ba;
   const struct pt_mode *m = &w->m;
   double *row = h->row + (size_t)h->n_rows++ * h->n_col;
   int c = 0;
-  row[c++] = tau;
+  row[c++] = m->tau;
   row[c++] = m->bg.a;
   for (int s = 0; s < ba->n_species; s++) {
     const struct species_pt *spt = ba->type[s]->pt;
     if (spt == NULL) continue;
-    spt->columns(m, s, w->y_tmp + w->pt->offset[s], row + c);
+    spt->columns(m, s, y + w->pt->offset[s], row + c);
     c += spt->n_columns();
   }
   double alpha = m->mt.k2_alpha / m->k2;
   row[c++] = m->mt.alpha_prime + m->bg.conf_H * alpha;
   row[c++] = m->mt.eta - m->bg.conf_H * alpha;
+  if (w->gw) { /* H, H': pt_gw_solve after the mode */
+    row[c++] = NAN;
+    row[c++] = NAN;
+  }
+  return VF_OK;
+}
+
+/* The sourced waves' source at the current time (species_pt.gw_source), into the record. */
+static int gw_record(struct pt_mode_workspace *w, const double *y, vf_err *err) {
+  const struct background *ba = w->ba;
+  double S = 0;
+  for (int s = 0; s < ba->n_species; s++) {
+    const struct species_pt *spt = ba->type[s]->pt;
+    if (spt != NULL && spt->gw_source != NULL) S += spt->gw_source(&w->m, s, y + w->pt->offset[s]);
+  }
+  return pt_gw_record_add(&w->gw_record, w->m.tau, S, w->m.bg.conf_H, w->m.bg.a, err);
+}
+
+/* Observer: after each accepted step, one row of the perturbation file and the waves' source. It only
+ * reads the state: the steps are those of a run without it. */
+static int step_observer(double tau, const double *ya, const double *dya, void *params, vf_err *err) {
+  (void)dya;
+  struct pt_mode_workspace *w = params;
+  if (tau <= w->last_row_tau) return VF_OK; /* the first point of a regime repeats the last row */
+  w->last_row_tau = tau;
+  memcpy(w->y_tmp, w->y, (size_t)w->pt->n_y * sizeof(double));
+  expand(w, ya, w->y_tmp);
+  VF_TRY(err, set_time(w, tau, err));
+  struct pt_fluid tot;
+  metric(w, w->y_tmp, &tot);
+  if (w->hist != NULL) VF_TRY(err, history_row(w, w->y_tmp, err));
+  if (w->gw) VF_TRY(err, gw_record(w, w->y_tmp, err));
+  return VF_OK;
+}
+
+/* One more output time of the piece. */
+static int add_output(struct pt_mode_workspace *w, int *n, double t, int kind, vf_err *err) {
+  if (*n == w->cap_out) {
+    int cap = 2 * w->cap_out + 64;
+    double *t_out = realloc(w->t_out, sizeof(double) * cap);
+    if (t_out != NULL) w->t_out = t_out;
+    int *k = t_out != NULL ? realloc(w->kind, sizeof(int) * cap) : NULL;
+    if (k != NULL) w->kind = k;
+    double *y_out = k != NULL ? realloc(w->y_out, sizeof(double) * cap * w->pt->n_y) : NULL;
+    VF_CHECK(err, y_out != NULL, "out of memory for %d output times", cap);
+    w->y_out = y_out;
+    w->cap_out = cap;
+  }
+  w->t_out[*n] = t;
+  w->kind[(*n)++] = kind;
+  return VF_OK;
+}
+
+/* The output times in (t_a, t_b]: the stage's iz0 .. iz-1, merged with, for the waves, gw_points_per_period
+ * times per period of their source's own oscillation (species_pt.gw_source_frequency) where it has one. Dense
+ * outputs: the steps are those of a run without them. */
+static int output_times(struct pt_mode_workspace *w, double t_a, double t_b, int iz0, int iz, int *n_out, vf_err *err) {
+  const struct perturbations *pt = w->pt;
+  *n_out = 0;
+  int j = iz0;
+  for (double t = t_a; w->gw;) {
+    VF_TRY(err, set_time(w, t, err));
+    double omega = 0;
+    for (int s = 0; s < w->ba->n_species; s++) {
+      const struct species_pt *spt = w->ba->type[s]->pt;
+      if (spt != NULL && spt->gw_source_frequency != NULL) omega = fmax(omega, spt->gw_source_frequency(&w->m, s));
+    }
+    if (omega <= 0) break;
+    t += 2. * VF_PI / (pt->pr.gw_points_per_period * omega);
+    if (t >= t_b) break;
+    for (; j < iz && pt->tau_out[j] <= t; j++) VF_TRY(err, add_output(w, n_out, pt->tau_out[j], j, err));
+    VF_TRY(err, add_output(w, n_out, t, -1, err));
+  }
+  for (; j < iz; j++) VF_TRY(err, add_output(w, n_out, pt->tau_out[j], j, err));
   return VF_OK;
 }
 
@@ -571,6 +655,8 @@ static int solve_one(struct perturbations *pt, const struct background *ba, cons
     if (tau_ini < tau_species_early[s]) m->ap.species_early |= 1u << s;
   VF_TRY(err, initial_state(w, err));
   if (hist != NULL) VF_TRY(err, history_setup(w, err));
+  w->last_row_tau = -1;
+  if (w->gw) pt_gw_record_reset(&w->gw_record);
 
   struct ode_options opt = ode_default_options();
   opt.rtol = pr->tol;
@@ -621,15 +707,22 @@ static int solve_one(struct perturbations *pt, const struct background *ba, cons
      * explicit stepper is cheaper there, above all on the fields' oscillations before the
      * cut-off, where the NDF drop to low order and take many small steps */
     struct ode_driver *drv = m->ap.tca ? w->drv_ex : w->drv;
-    if (ode_driver_integrate(drv, w->n_active, active_rhs, NULL, w, t_a, t_b, w->ya, &opt, iz - iz0,
-                             pt->tau_out + iz0, w->y_out, hist != NULL ? history_observer : NULL, NULL,
-                             err) != VF_OK)
+    int n_out;
+    VF_TRY(err, output_times(w, t_a, t_b, iz0, iz, &n_out, err));
+    if (ode_driver_integrate(drv, w->n_active, active_rhs, NULL, w, t_a, t_b, w->ya, &opt, n_out, w->t_out, w->y_out,
+                             hist != NULL || w->gw ? step_observer : NULL, NULL, err) != VF_OK)
       return mode_error(w, t_a, t_b, err);
-    for (int j = iz0; j < iz; j++) {
+    for (int i = 0; i < n_out; i++) {
       memcpy(w->y_tmp, w->y, (size_t)pt->n_y * sizeof(double));
-      expand(w, w->y_out + (size_t)(j - iz0) * w->n_active, w->y_tmp);
-      VF_TRY(err, set_time(w, pt->tau_out[j], err));
-      int out = pt->out_index[j];
+      expand(w, w->y_out + (size_t)i * w->n_active, w->y_tmp);
+      VF_TRY(err, set_time(w, w->t_out[i], err));
+      if (w->kind[i] < 0) { /* the waves' source between the steps */
+        struct pt_fluid tot;
+        metric(w, w->y_tmp, &tot);
+        VF_TRY(err, gw_record(w, w->y_tmp, err));
+        continue;
+      }
+      int out = pt->out_index[w->kind[i]];
       if (out >= 0) {
         double *dst = pt->samples + (((size_t)ia * pt->n_k + ik) * pt->n_z + out) * pt->sl.n;
         transfer_row(w, w->y_tmp, dst);
@@ -639,6 +732,14 @@ static int solve_one(struct perturbations *pt, const struct background *ba, cons
       }
     }
     expand(w, w->ya, w->y);
+  }
+  if (w->gw) {
+    double tau_smooth = 0;
+    for (int s = 0; s < ba->n_species; s++) {
+      const struct species_pt *spt = ba->type[s]->pt;
+      if (spt != NULL && spt->gw_source_smooth_from != NULL) tau_smooth = fmax(tau_smooth, spt->gw_source_smooth_from(ba, s));
+    }
+    if (pt_gw_solve(pt, &w->gw_record, ia, ik, tau_smooth, hist, err) != VF_OK) return mode_error(w, tau_ini, tau_end, err);
   }
   return VF_OK;
 }
