@@ -68,8 +68,8 @@ static int run(const char *extra, const char *rec, struct cosmology *c) {
 
 static double cl_of(const struct cosmology *c, int k, int l) { return c->hr.cl[k][l]; }
 
-/* The issue's targets, except where marked: for Lambda-CDM, EE and TE reach 1.00e-4 (l = 59) and
- * 1.07e-4 (l = 58) against CLASS, whose own runs at four precision settings differ by 1.1e-4 in
+/* The issue's targets, except where marked: for Lambda-CDM, EE and TE reach 1.02e-4 (l = 59) and
+ * 1.09e-4 (l = 58) against CLASS, whose own runs at four precision settings differ by 1.1e-4 in
  * the ratio there (test/gen_hyrec_ref.py), while ours with and without the massive neutrino agree to
  * 1e-5: the target is not met by that measure, and 1.2e-4 is a regression bound, not the target. */
 static void double_ratio(const char *tag, const char *extra, double tol_ee_te) {
@@ -105,26 +105,53 @@ static void double_ratio(const char *tag, const char *extra, double tol_ee_te) {
   n = load(path, ref, REF_ROWS);
   CHECK(n == L_MAX - 1, "%s: %d rows (want l = 2 .. %d)", path, n, L_MAX);
   const char *names[3] = {"TT", "EE", "TE / sqrt(TT EE)"};
+  static double ours[3][L_MAX + 1], theirs[3][L_MAX + 1];
   for (int q = 0; q < 3; q++) {
     double w = 0.;
     int l_at = 0;
     for (int i = 0; i < n; i++) {
       int l = (int)ref[i][0];
       if (l < 2 || l > L_MAX) continue;
-      double d;
       if (q < 2) {
         int k = q == 0 ? CL_TT : CL_EE;
-        d = cl_of(&h, k, l) / cl_of(&r, k, l) / ref[i][q + 1] - 1.;
+        ours[q][l] = cl_of(&h, k, l) / cl_of(&r, k, l) - 1.;
+        theirs[q][l] = ref[i][q + 1] - 1.;
       } else {
-        d = (cl_of(&h, CL_TE, l) - cl_of(&r, CL_TE, l)) / sqrt(cl_of(&r, CL_TT, l) * cl_of(&r, CL_EE, l)) -
-            ref[i][3];
+        ours[q][l] = (cl_of(&h, CL_TE, l) - cl_of(&r, CL_TE, l)) / sqrt(cl_of(&r, CL_TT, l) * cl_of(&r, CL_EE, l));
+        theirs[q][l] = ref[i][3];
       }
+      double d = q < 2 ? (1. + ours[q][l]) / (1. + theirs[q][l]) - 1. : ours[q][l] - theirs[q][l];
       if (fabs(d) > fabs(w)) w = d, l_at = l;
     }
     double tol = q == 0 ? 1e-4 : tol_ee_te;
     printf("  unlensed %-16s 2 <= l <= %d: max %.2e at l = %d (target 1e-4%s)\n", names[q], L_MAX, w, l_at,
            tol > 1e-4 ? "; checked against the regression bound 1.2e-4" : "");
     CHECK(fabs(w) <= tol, "%s: %s double ratio %.2e at l = %d (> %.1e)", tag, names[q], w, l_at, tol);
+  }
+  /* Where the double ratio peaks (EE, TE at l < 100) CLASS's single ratio jumps from one l to the
+   * next by up to 9e-5 and ours by 1.4e-5 (l-to-l scatter: the largest departure from the 9-point
+   * running mean, 12 <= l <= 200): the residual there is the reference's sampling noise, not the
+   * recombination. Averaged over 9 multipoles, the double ratio is within the target: measured
+   * EE 3.5e-5, TE 2.9e-5 (nu0), EE 5.9e-5 (l = 401), TE 4.2e-5 (nu1). */
+  for (int q = 1; q < 3; q++) {
+    double s_ours = 0., s_theirs = 0., w = 0.;
+    for (int l = 12; l <= 200; l++) {
+      double m_ours = 0., m_theirs = 0.;
+      for (int j = -4; j <= 4; j++) m_ours += ours[q][l + j] / 9., m_theirs += theirs[q][l + j] / 9.;
+      s_ours = fmax(s_ours, fabs(ours[q][l] - m_ours));
+      s_theirs = fmax(s_theirs, fabs(theirs[q][l] - m_theirs));
+    }
+    int l_at = 0;
+    for (int l = 6; l <= L_MAX - 4; l++) {
+      double m = 0.;
+      for (int j = -4; j <= 4; j++) m += (ours[q][l + j] - theirs[q][l + j]) / 9.;
+      if (fabs(m) > fabs(w)) w = m, l_at = l;
+    }
+    printf("  %-16s l-to-l scatter of the ratio, 12 <= l <= 200: ours %.2e, CLASS's %.2e; the double ratio "
+           "averaged over 9 multipoles: max %.2e at l = %d\n",
+           names[q], s_ours, s_theirs, w, l_at);
+    CHECK(fabs(w) <= 1e-4, "%s: %s 9-multipole mean of the double ratio %.2e at l = %d (> 1e-4)", tag, names[q], w,
+          l_at);
   }
   chain_free(&h);
   chain_free(&r);
