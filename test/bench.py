@@ -23,9 +23,10 @@ CLASS_LCDM_CL_WALL = 1.99
 # estimated, 1.99 s times its CPU time over that of the lcdm-cl input, 1.03, measured alternating three
 # runs of each on the loaded machine (3.45 / 3.36 CPU s). Issue 27's target is at most 0.7 x.
 CLASS_W0WA_CL_WALL = 2.05
-# CLASS v3.3.4 for the lcdm-cl5000 input (l_max_scalars = 5000), best of 3, wall s: measured on this
-# machine kind under a load of ~25 (doc/validation.md), not quiet: the ratio is what it shows
-CLASS_LCDM_CL5000_WALL = 23.32
+# CLASS v3.3.4 for the lcdm-cl5000 input (l_max_scalars = 5000) at its default precision, best of 3,
+# wall s: measured on this machine kind under a load of 6-9, alternating with ours (7.32 s), not
+# quiet (doc/validation.md): the ratio is only meaningful under a like load
+CLASS_LCDM_CL5000_WALL = 9.76
 # class.VFDM, the vfdm-cl input at one angle (theta_Ak = 0), same machine kind, median of 5, wall s;
 # issue 14's target for vfdm-cl is at most twice that
 CLASS_VFDM_CL_WALL = 4.02
