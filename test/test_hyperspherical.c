@@ -2,7 +2,7 @@
  * long double) Phi_2; the three-term recurrence and the radial equation at every multipole,
  * across the matching of the upward and downward recurrences; zeros and the mirror symmetry of the
  * closed space and its Gegenbauer form; independence of the downward start; the flat limit
- * Phi_l^nu(x / nu) -> j_l(x). */
+ * Phi_l^nu(x / nu) -> j_l(x); a batch of chi (one table of coefficients) against one chi at a time. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -230,7 +230,40 @@ static void flat_limit(void) {
     }
 }
 
+/* hyperspherical_phi_batch: lanes with different chi (both sides of their turning points) and l_max, dPhi at
+ * a list of multipoles, against hyperspherical_phi one at a time (the batch starts every downward
+ * recurrence at the highest lane's start: the same values to rounding) */
+static void batch(void) {
+  static double bp[HYPERSPHERICAL_BATCH][LMAX + 2], bd[HYPERSPHERICAL_BATCH][LMAX + 2];
+  const int Ks[2] = {1, -1}, dl[] = {2, 3, 10, 57, 300, 800, 1499};
+  const double nus[2] = {4001, 2750.5};
+  vf_err err;
+  double worst = 0;
+  for (int ik = 0; ik < 2; ik++) {
+    struct hyperspherical_coef hc = {0};
+    CHECK(hyperspherical_coef_set(&hc, Ks[ik], nus[ik], 1500, &err) == VF_OK, "%s", err.msg);
+    double chi[HYPERSPHERICAL_BATCH];
+    int lm[HYPERSPHERICAL_BATCH];
+    double *pp[HYPERSPHERICAL_BATCH], *pd[HYPERSPHERICAL_BATCH];
+    for (int b = 0; b < HYPERSPHERICAL_BATCH; b++) {
+      chi[b] = 0.4 / (1. + b * b), lm[b] = 1500 - 130 * b, pp[b] = bp[b], pd[b] = bd[b];
+    }
+    CHECK(hyperspherical_phi_batch(&hc, HYPERSPHERICAL_BATCH, chi, lm, pp, pd, 7, dl, &err) == VF_OK, "%s", err.msg);
+    for (int b = 0; b < HYPERSPHERICAL_BATCH; b++) {
+      CHECK(hyperspherical_phi(Ks[ik], nus[ik], chi[b], lm[b], phi, dphi, &err) == VF_OK, "%s", err.msg);
+      double amp = 0;
+      for (int l = 0; l <= lm[b]; l++) amp = fmax(amp, fabs(phi[l]));
+      for (int l = 0; l <= lm[b]; l++) worst = fmax(worst, fabs(bp[b][l] - phi[l]) / amp);
+      for (int i = 0; i < 7 && dl[i] <= lm[b]; i++) worst = fmax(worst, fabs(bd[b][dl[i]] - dphi[dl[i]]) / (nus[ik] * amp));
+    }
+    hyperspherical_coef_free(&hc);
+  }
+  printf("batch of %d against one at a time: %.2e of the amplitude\n", HYPERSPHERICAL_BATCH, worst);
+  CHECK(worst < 1e-13, "batch against one at a time: %.3g", worst);
+}
+
 int main(void) {
+  batch();
   closed_forms();
   recurrences();
   downward_start();

@@ -29,8 +29,29 @@
 /* phi[l] = Phi_l^nu(chi) for l = 0..l_max, and dphi[l] = dPhi_l/dchi when dphi is not NULL.
  * K = +1: 0 < nu <= 1e7, 0 < chi < pi for an integer nu, < pi/2 otherwise; K = -1: 0 < nu <= 1e7,
  * 0 < chi <= 50.
- * 0 <= l_max <= HYPERSPHERICAL_L_MAX. Errors for anything else. Thread-safe; does not allocate
- * beyond the stack. */
+ * 0 <= l_max <= HYPERSPHERICAL_L_MAX. Errors for anything else. Thread-safe. */
 int hyperspherical_phi(int K, double nu, double chi, int l_max, double *phi, double *dphi, vf_err *err);
+
+/* The same for many chi at one nu: the recurrences' coefficients sqrt(nu^2 - K l^2) and their
+ * inverses depend on nu and l only, and are the cost of the recurrences when taken each time (two
+ * square roots and a division per multipole). Zero-initialise, set (growing the storage as needed),
+ * evaluate at any chi with l_max up to the set one, free. */
+struct hyperspherical_coef {
+  int K, l_max, cap;
+  double nu;
+  double *c, *ic; /* l = 0 .. the downward recurrence's start above l_max + 1 */
+};
+int hyperspherical_coef_set(struct hyperspherical_coef *hc, int K, double nu, int l_max, vf_err *err);
+int hyperspherical_phi_at(const struct hyperspherical_coef *hc, double chi, int l_max, double *phi, double *dphi,
+                          vf_err *err);
+void hyperspherical_coef_free(struct hyperspherical_coef *hc);
+
+/* n <= HYPERSPHERICAL_BATCH values of chi at once (faster than one by one: the recurrences' chains
+ * of dependent operations overlap): phi[b][l] for l <= l_max[b] (room for l_max[b] + 2 values), and
+ * when dphi is not NULL dphi[b][l] at the n_dl multipoles dl (increasing; every l <= l_max[b] when dl
+ * is NULL). */
+#define HYPERSPHERICAL_BATCH 8
+int hyperspherical_phi_batch(const struct hyperspherical_coef *hc, int n, const double *chi, const int *l_max,
+                             double *const *phi, double *const *dphi, int n_dl, const int *dl, vf_err *err);
 
 #endif

@@ -151,8 +151,10 @@ struct los_work {
   double *coef;           /* per q of a block, per node: x and the coefficients of j and j' */
   int n_coef[TR_Q_BLOCK]; /* nodes with coefficients, per q of the block */
   int coef_cap;           /* nodes per q that coef has room for */
-  double *phi, *dphi;     /* curved space: Phi_l^nu and dPhi_l/dchi, l = 0 .. l_max + 1 */
+  double *phi[HYPERSPHERICAL_BATCH], *dphi[HYPERSPHERICAL_BATCH]; /* curved space: Phi_l^nu and dPhi_l/dchi at a
+                                                                   * batch of nodes, l = 0 .. l_max + 1 */
   double *sum;            /* curved space: 2 n_l sums (T, E) */
+  struct hyperspherical_coef hc; /* curved space: the recurrences' coefficients at this q's nu */
 };
 
 enum { NODE_TAU, NODE_W, NODE_T0, NODE_T1, NODE_PI, NODE_N };
@@ -219,19 +221,30 @@ static int los_curved(const struct transfer *tr, struct los_work *w, const doubl
   double *sum_t = w->sum, *sum_e = w->sum + tr->n_l;
   for (int il = 0; il < tr->n_l; il++) sum_t[il] = sum_e[il] = 0;
   const int l_top = tr->l[tr->n_l - 1];
-  for (int i = 0; i < n_coef; i++) {
-    const double *c = coef + (size_t)i * COEF_N;
-    double chi = c[COEF_X], sK = tr->sgnK > 0 ? sin(chi) : sinh(chi);
-    double reach = 1.3 * nu * sK + 40.;
-    int l_cap = reach < l_top ? (int)reach : l_top;
-    if (l_cap < tr->l[0]) continue;
-    VF_TRY(err, hyperspherical_phi(tr->sgnK, nu, chi, l_cap, w->phi, w->dphi, err));
-    for (int il = 0; il < tr->n_l && tr->l[il] <= l_cap; il++) {
-      const int l = tr->l[il];
-      double ph = w->phi[l], d = dk * w->dphi[l];
-      sum_t[il] += ph * (c[COEF_J] + l * (l + 1.) * c[COEF_J_LL]) + d * c[COEF_DJ];
-      sum_e[il] += ph * c[COEF_E];
+  /* the nodes in batches of HYPERSPHERICAL_BATCH (hyperspherical.h) */
+  int idx[HYPERSPHERICAL_BATCH], cap[HYPERSPHERICAL_BATCH], n_b = 0;
+  double chi_b[HYPERSPHERICAL_BATCH];
+  for (int i = 0; i <= n_coef; i++) {
+    if (i < n_coef) {
+      double chi = coef[(size_t)i * COEF_N + COEF_X], sK = tr->sgnK > 0 ? sin(chi) : sinh(chi);
+      double reach = 1.3 * nu * sK + 40.;
+      int l_cap = reach < l_top ? (int)reach : l_top;
+      if (l_cap < tr->l[0]) continue;
+      idx[n_b] = i, cap[n_b] = l_cap, chi_b[n_b] = chi;
+      if (++n_b < HYPERSPHERICAL_BATCH) continue;
     }
+    if (n_b == 0) break;
+    VF_TRY(err, hyperspherical_phi_batch(&w->hc, n_b, chi_b, cap, w->phi, w->dphi, tr->n_l, tr->l, err));
+    for (int b = 0; b < n_b; b++) {
+      const double *c = coef + (size_t)idx[b] * COEF_N, *phi = w->phi[b], *dphi = w->dphi[b];
+      for (int il = 0; il < tr->n_l && tr->l[il] <= cap[b]; il++) {
+        const int l = tr->l[il];
+        double ph = phi[l], d = dk * dphi[l];
+        sum_t[il] += ph * (c[COEF_J] + l * (l + 1.) * c[COEF_J_LL]) + d * c[COEF_DJ];
+        sum_e[il] += ph * c[COEF_E];
+      }
+    }
+    n_b = 0;
   }
   for (int il = 0; il < tr->n_l; il++) {
     const int l = tr->l[il];
@@ -280,7 +293,7 @@ static int los_lensing(const struct transfer *tr, const struct los *ls, struct l
   int hint = 0, n_l = 0; /* the multipoles that reach this q: q <= phi_q_max_over_l (l + 25) */
   while (n_l < tr->n_l_phi && q <= tr->pr.phi_q_max_over_l * (tr->l[n_l] + 25.)) n_l++;
   /* curved: sinn in the kernel and Phi_l^nu(sqrt|K| chi) (transfer.h) */
-  const double r = sqrt(fabs(tr->K)), nu = tr->sgnK != 0 ? nu_of_q(tr, q) : 0;
+  const double r = sqrt(fabs(tr->K));
   const double sinn_star = tr->sgnK == 0 ? chi_star : (tr->sgnK > 0 ? sin(r * chi_star) : sinh(r * chi_star)) / r;
   for (int f = 1; f < n_f - 1; f++) { /* the kernel vanishes at both ends */
     double chi = f * h, tau = tr->tau_0 - chi, pp;
@@ -297,8 +310,8 @@ static int los_lensing(const struct transfer *tr, const struct los *ls, struct l
     double s_to = tr->sgnK > 0 ? sin(r * (chi_star - chi)) / r : sinh(r * (chi_star - chi)) / r;
     double kernel = -h * pp * s_to / (sinn_star * s);
     if (n_l == 0) continue;
-    VF_TRY(err, hyperspherical_phi(tr->sgnK, nu, r * chi, tr->l[n_l - 1], w->phi, NULL, err));
-    for (int il = 0; il < n_l; il++) tr->delta[((size_t)TR_PHI * tr->n_l + il) * tr->n_q + iq] += kernel * w->phi[tr->l[il]];
+    VF_TRY(err, hyperspherical_phi_at(&w->hc, r * chi, tr->l[n_l - 1], w->phi[0], NULL, err));
+    for (int il = 0; il < n_l; il++) tr->delta[((size_t)TR_PHI * tr->n_l + il) * tr->n_q + iq] += kernel * w->phi[0][tr->l[il]];
   }
   return VF_OK;
 }
@@ -409,10 +422,12 @@ static int compute_all_q(struct transfer *tr, struct los *ls, vf_err *err) {
     /* at most every source time and the late grid of the largest q that has one */
     w.coef_cap = n_tau + (int)ceil(tr->tau_0 * tr->pr.points_per_period * tr->pr.late_q_max / (2. * VF_PI)) + 4;
     ok = ok && (w.coef = malloc(sizeof(double) * COEF_N * TR_Q_BLOCK * w.coef_cap)) != NULL;
-    if (tr->sgnK != 0)
-      ok = ok && (w.phi = malloc(sizeof(double) * (tr->l_max + 2))) != NULL &&
-           (w.dphi = malloc(sizeof(double) * (tr->l_max + 2))) != NULL &&
-           (w.sum = malloc(sizeof(double) * 2 * tr->n_l)) != NULL;
+    if (tr->sgnK != 0) {
+      for (int b = 0; b < HYPERSPHERICAL_BATCH; b++)
+        ok = ok && (w.phi[b] = malloc(sizeof(double) * (tr->l_max + 2))) != NULL &&
+             (w.dphi[b] = malloc(sizeof(double) * (tr->l_max + 2))) != NULL;
+      ok = ok && (w.sum = malloc(sizeof(double) * 2 * tr->n_l)) != NULL;
+    }
     if (!ok) vf_err_set(&local, __FILE__, __LINE__, __func__, "transfer: out of memory for %d source times", n_tau);
     int hint = 0;
     const int n_block = (tr->n_q + TR_Q_BLOCK - 1) / TR_Q_BLOCK;
@@ -422,6 +437,11 @@ static int compute_all_q(struct transfer *tr, struct los *ls, vf_err *err) {
       for (int b = 0; b < TR_Q_BLOCK && iq0 + b < tr->n_q && ok; b++) {
         int iq = iq0 + b;
         double q = tr->q[iq], k = tr->k_of_q[iq];
+        if (tr->sgnK != 0 &&
+            hyperspherical_coef_set(&w.hc, tr->sgnK, nu_of_q(tr, q), tr->l[tr->n_l - 1], &local) != VF_OK) {
+          ok = 0;
+          break;
+        }
         if (sources_at_q(tr, ls, &w, q, k, &hint, &local) != VF_OK ||
             (tr->has[TR_PHI] && los_lensing(tr, ls, &w, q, iq, &local) != VF_OK)) {
           ok = 0;
@@ -465,9 +485,12 @@ static int compute_all_q(struct transfer *tr, struct los *ls, vf_err *err) {
     free(w.tt_d2);
     free(w.node);
     free(w.coef);
-    free(w.phi);
-    free(w.dphi);
+    for (int b = 0; b < HYPERSPHERICAL_BATCH; b++) {
+      free(w.phi[b]);
+      free(w.dphi[b]);
+    }
     free(w.sum);
+    hyperspherical_coef_free(&w.hc);
   }
   if (status != VF_OK) vf_err_push(err, __FILE__, __LINE__, __func__);
   return status;
