@@ -6,8 +6,8 @@
  * also with a 0.06 eV neutrino (+0.01), PPF w0 = -0.8, wa = -0.6 (-0.01) and a w0 = -0.9, cs2 = 1 fluid (+0.01),
  * and halofit's P_nl (+0.01); the C_l (tCl, pCl, lCl, lensed) against CLASS's cl_ref.pre accuracy built as
  * test/gen_curv_cl_ref.py says (flat cl_ref times CLASS's curved / flat ratio at default precision).
- * Then the limit Omega_k -> 0 from both sides (background; P(k) for Lambda-CDM, the scalar field and the
- * vector field without its shear), the budget rule and the errors. */
+ * Then the limit Omega_k -> 0 from both sides (background; C_l; P(k) for Lambda-CDM, the scalar field and
+ * the vector field without its shear), the budget rule and the errors. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -250,6 +250,7 @@ static void against_class_background(double Omega_k, const char *name, double th
 /* ---- Omega_k -> 0 from both sides ---- */
 
 static void pk_limit(const char *extra, const char *label);
+static void cl_limit(void);
 
 static void limits(void) {
   vf_err err;
@@ -275,6 +276,7 @@ static void limits(void) {
   double mid_t = 0.5 * (theta[0] + theta[2]) / theta[1] - 1;
   CHECK(fabs(mid_t) < 1e-8, "theta_s around flat: mean %.3g", mid_t);
   for (int i = 0; i < 3; i++) chain_free(&c[i]);
+  cl_limit();
   pk_limit("", "Lambda-CDM");
   pk_limit("omega_cdm = 0.07\nOmega_sf = 0.1\nm_sf = 1e-22\n", "SFDM 1e-22 eV");
   pk_limit("omega_cdm = 0.07\nOmega_vf = 0.1\nm_vf = 1e-22\nvf_geometry = frw\n", "VFDM frw 1e-22 eV");
@@ -317,6 +319,58 @@ static void pk_limit(const char *extra, const char *label) {
   CHECK(worst[1] < 1e-4 && worst[2] < 1e-4, "%s: P(k) at Omega_k = -+1e-5: %.3g, %.3g from flat", label, worst[1],
         worst[2]);
   for (int i = 0; i < 3; i++) chain_free(&c[i]);
+}
+
+/* C_l (T, E, TE, phiphi unlensed; T, E, TE, BB lensed; l <= 2500) at Omega_k = -+1e-5 and -+1e-4 against
+ * flat. Curvature's own effect is linear in Omega_k (the peaks move with d_A): at 1e-5 it reaches 3e-4
+ * in EE at l ~ 2400, and the two sides' difference is 1/10 of that at 1e-4 (to 1e-5 measured). With
+ * it taken out (the 1e-4 runs' antisymmetric part over 10), each side is flat to 5.5e-5 (measured; the
+ * issue's 1e-4), and so is the two sides' mean. Before the line of sight's taper came in smoothly in
+ * q (transfer.c) the mean was 2.1e-4 off at l ~ 650; Omega_k = -1e-4 stopped (a non-integer first nu). */
+static void cl_limit(void) {
+  vf_err err;
+  static struct cosmology c[5];
+  const double Ok[5] = {0., -1e-5, 1e-5, -1e-4, 1e-4};
+  int ok = 1;
+  for (int i = 0; i < 5; i++) {
+    char text[256];
+    snprintf(text, sizeof text, "Omega_k = %g\n" CL, Ok[i]);
+    int status = run(text, &c[i], &err);
+    CHECK(status == VF_OK, "C_l at Omega_k = %g: %s", Ok[i], err.msg);
+    ok &= status == VF_OK;
+  }
+  const char *name[8] = {"TT", "EE", "TE", "phiphi", "lensed TT", "lensed EE", "lensed TE", "lensed BB"};
+  for (int s = 0; ok && s < 8; s++) {
+    const double *v[5], *tt = c[0].hr.cl[CL_TT], *ee = c[0].hr.cl[CL_EE];
+    for (int i = 0; i < 5; i++) {
+      const struct cosmology *x = &c[i];
+      const double *u[8] = {x->hr.cl[CL_TT], x->hr.cl[CL_EE], x->hr.cl[CL_TE], x->hr.cl[CL_PP],
+                            x->le.tt,        x->le.ee,        x->le.te,        x->le.bb};
+      v[i] = u[s];
+    }
+    if (s >= 4) tt = c[0].le.tt, ee = c[0].le.ee;
+    double mean = 0, side = 0, lin = 0, own = 0;
+    int l_mean = 0, l_side = 0;
+    for (int l = 2; l <= L_TOP; l++) {
+      double den = (s == 2 || s == 6) ? sqrt(tt[l] * ee[l]) : v[0][l];
+      double dm = (v[1][l] - v[0][l]) / den, dp = (v[2][l] - v[0][l]) / den;
+      double a10 = 0.5 * (v[4][l] - v[3][l]) / den / 10.; /* curvature's own effect at 1e-5, from 1e-4 */
+      if (fabs(0.5 * (dm + dp)) > mean) mean = fabs(0.5 * (dm + dp)), l_mean = l;
+      double r = fmax(fabs(dp - a10), fabs(dm + a10));
+      if (r > side) side = r, l_side = l;
+      lin = fmax(lin, fabs(0.5 * (dp - dm) - a10));
+      own = fmax(own, fabs(a10));
+    }
+    printf("C_l limit, %-9s at Omega_k = -+1e-5: the two sides' mean from flat %.2e (l = %d); curvature's own "
+           "(linear) effect up to %.2e, each side without it from flat %.2e (l = %d); linearity %.1e\n",
+           name[s], mean, l_mean, own, side, l_side, lin);
+    CHECK(mean < 1e-4 && side < 1e-4, "C_l limit %s: mean %.3g (l = %d), side %.3g (l = %d)", name[s], mean, l_mean,
+          side, l_side);
+    CHECK(lin < 2e-5, "C_l limit %s: the two sides' difference not linear in Omega_k: %.3g", name[s], lin);
+    /* the curved line of sight did run: its own effect is there (phiphi and BB 3.3e-5, 5.3e-5 at 1e-5) */
+    CHECK(own > 1e-5, "C_l limit %s: no effect of curvature (%.3g)", name[s], own);
+  }
+  for (int i = 0; i < 5; i++) chain_free(&c[i]);
 }
 
 /* ---- inputs ---- */

@@ -41,7 +41,8 @@ struct transfer_precision {
   double phi_q_max_over_l; /* 1/Mpc: the lensing line of sight of l stops at q = this (l + 25) */
   double points_per_period; /* T, E: source times used while their step is below 2 pi / (q this) ... */
   double late_q_max;       /* ... then, up to this q (1/Mpc), the sources splined onto such a grid; */
-  double taper_periods;    /* beyond, a taper over this many periods of j_l after recombination */
+  double taper_periods;    /* beyond, a taper over this many periods of j_l after recombination, */
+  double late_q_blend;     /* coming in smoothly in q up to late_q_blend late_q_max */
 };
 
 enum { TR_T, TR_E, TR_PHI, TR_N_TYPES };

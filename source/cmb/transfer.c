@@ -26,6 +26,7 @@ static void precision_defaults(struct transfer_precision *pr) {
   pr->points_per_period = 6;
   pr->late_q_max = 0.05;
   pr->taper_periods = 3;
+  pr->late_q_blend = 1.5;
 }
 
 int transfer_read(struct transfer *tr, struct ini *ini, vf_err *err) {
@@ -48,6 +49,7 @@ int transfer_read(struct transfer *tr, struct ini *ini, vf_err *err) {
       {"transfer_points_per_period", &pr->points_per_period, 2., 1000.},
       {"transfer_late_q_max", &pr->late_q_max, 0., 10.},
       {"transfer_taper_periods", &pr->taper_periods, 0.5, 1000.},
+      {"transfer_late_q_blend", &pr->late_q_blend, 1.01, 100.},
   };
   for (size_t i = 0; i < sizeof reals / sizeof reals[0]; i++) {
     VF_TRY(err, ini_get_double(ini, reals[i].key, reals[i].value, NULL, err));
@@ -336,9 +338,9 @@ static int add_node(struct los_work *w, double tau, double weight, const double 
 
 /* The sources at q, with S_T0's ISW term e^-kappa (phi + psi)' from the spline in tau, as
  * integration nodes: the source times while their step resolves j_l (q h <= 2 pi /
- * points_per_period), then, for q <= late_q_max, a grid of that step splined from the sources
- * (reionisation, late ISW); beyond late_q_max these oscillate many times over a source that
- * varies slowly, and cancel (late_q_max is measured in the tests). */
+ * points_per_period), then a grid of that step splined from the sources (reionisation, late ISW)
+ * to tau_0, or beyond late_q_max to the end of a taper (below: these late sources oscillate many
+ * times over a source that varies slowly, and cancel; late_q_max is measured in the tests). */
 static int sources_at_q(const struct transfer *tr, const struct los *ls, struct los_work *w, double q, double k,
                         int *hint, vf_err *err) {
   const struct perturbations *pt = ls->pt;
@@ -367,39 +369,47 @@ static int sources_at_q(const struct transfer *tr, const struct los *ls, struct 
   int i_c = 0;
   while (i_c < n_tau - 1 && (pt->tau_src[i_c + 1] <= pt->tau_rec_end || pt->tau_src[i_c + 1] - pt->tau_src[i_c] <= h_res))
     i_c++;
-  /* beyond late_q_max the line of sight ends with a taper over taper_periods of j_l from the end of
-   * recombination on: an abrupt end would leave the boundary term of the oscillating integral,
-   * S(tau_c)/q */
-  int taper = 0;
-  double taper_end = 0;
-  if (q > tr->pr.late_q_max && i_c < n_tau - 1) {
-    taper = 1;
-    taper_end = pt->tau_rec_end + tr->pr.taper_periods * 2. * VF_PI / q;
-    while (i_c < n_tau - 1 && pt->tau_src[i_c] < taper_end) i_c++;
-    while (i_c > 0 && pt->tau_src[i_c - 1] >= taper_end) i_c--;
-    taper_end = pt->tau_src[i_c];
+  /* then to tau_0 on a grid of that step, the sources splined. Beyond late_q_max the late sources
+   * oscillate many times against j_l and cancel: the line of sight ends with a taper over
+   * taper_periods of j_l from the end of recombination on (an abrupt end would leave the boundary
+   * term of the oscillating integral, S(tau_c)/q). The taper comes in smoothly in q, from none at
+   * late_q_max to whole at late_q_blend late_q_max (weights b + (1 - b) taper, b from 1 to 0 as a
+   * half cosine): an abrupt switch is a jump in Delta_l(q) that the q grid samples where its nodes
+   * happen to fall (1e-4 in TT at l ~ 650 between two grids). */
+  const double q_lo = tr->pr.late_q_max, q_hi = tr->pr.late_q_max * tr->pr.late_q_blend;
+  double keep = 1., taper_end = tr->tau_0; /* b, and the end of the taper */
+  if (q > q_lo) {
+    keep = q >= q_hi ? 0. : 0.5 * (1. + cos(VF_PI * (q - q_lo) / (q_hi - q_lo)));
+    taper_end = fmin(pt->tau_rec_end + tr->pr.taper_periods * 2. * VF_PI / q, tr->tau_0);
   }
+  const double tau_end = keep > 0 ? tr->tau_0 : taper_end; /* the last node with a weight */
+  while (i_c > 0 && pt->tau_src[i_c] > tau_end) i_c--;
   w->n_node = 0;
   for (int i = 0; i <= i_c; i++) {
     double lo = i > 0 ? pt->tau_src[i] - pt->tau_src[i - 1] : 0;
     double hi = i < i_c ? pt->tau_src[i + 1] - pt->tau_src[i] : 0;
-    double weight = 0.5 * (lo + hi);
-    if (taper && pt->tau_src[i] > pt->tau_rec_end)
-      weight *= 0.5 * (1. + cos(VF_PI * (pt->tau_src[i] - pt->tau_rec_end) / (taper_end - pt->tau_rec_end)));
-    VF_TRY(err, add_node(w, pt->tau_src[i], weight, w->tt + 3 * i, err));
+    VF_TRY(err, add_node(w, pt->tau_src[i], 0.5 * (lo + hi), w->tt + 3 * i, err));
   }
-  if (i_c == n_tau - 1 || q > tr->pr.late_q_max) return VF_OK;
-  VF_TRY(err, spline_init(pt->tau_src, w->tt, n_tau, 3, SPLINE_NOT_A_KNOT, w->tt_d2, err));
-  const double tau_c = pt->tau_src[i_c], span = tr->tau_0 - tau_c;
-  const int n_f = (int)ceil(span / h_res) + 1;
-  const double h = span / (n_f - 1);
-  w->node[(size_t)(w->n_node - 1) * NODE_N + NODE_W] += 0.5 * h;
-  int hint_tau = i_c;
-  for (int f = 1; f < n_f; f++) {
-    double tau = f == n_f - 1 ? tr->tau_0 : tau_c + f * h, v[3];
-    VF_TRY(err, spline_eval(pt->tau_src, w->tt, w->tt_d2, n_tau, 3, fmin(tau, pt->tau_src[n_tau - 1]), v, &hint_tau, err));
-    VF_TRY(err, add_node(w, tau, f == n_f - 1 ? 0.5 * h : h, v, err));
+  const double tau_c = pt->tau_src[i_c], span = tau_end - tau_c;
+  if (span > 0 && i_c < n_tau - 1) {
+    VF_TRY(err, spline_init(pt->tau_src, w->tt, n_tau, 3, SPLINE_NOT_A_KNOT, w->tt_d2, err));
+    const int n_f = (int)ceil(span / h_res) + 1;
+    const double h = span / (n_f - 1);
+    w->node[(size_t)(w->n_node - 1) * NODE_N + NODE_W] += 0.5 * h;
+    int hint_tau = i_c;
+    for (int f = 1; f < n_f; f++) {
+      double tau = f == n_f - 1 ? tau_end : tau_c + f * h, v[3];
+      VF_TRY(err, spline_eval(pt->tau_src, w->tt, w->tt_d2, n_tau, 3, fmin(tau, pt->tau_src[n_tau - 1]), v, &hint_tau, err));
+      VF_TRY(err, add_node(w, tau, f == n_f - 1 ? 0.5 * h : h, v, err));
+    }
   }
+  if (keep < 1.)
+    for (int i = 0; i < w->n_node; i++) {
+      double *nd = w->node + (size_t)i * NODE_N, tau = nd[NODE_TAU];
+      if (tau <= pt->tau_rec_end) continue;
+      double taper = tau >= taper_end ? 0. : 0.5 * (1. + cos(VF_PI * (tau - pt->tau_rec_end) / (taper_end - pt->tau_rec_end)));
+      nd[NODE_W] *= keep + (1. - keep) * taper;
+    }
   return VF_OK;
 }
 
@@ -420,7 +430,8 @@ static int compute_all_q(struct transfer *tr, struct los *ls, vf_err *err) {
       w.pl = w.pp, w.pl_d2 = w.pp_d2;
     ok = ok && (w.tt = malloc(sizeof(double) * 3 * n_tau)) != NULL && (w.tt_d2 = malloc(sizeof(double) * 3 * n_tau)) != NULL;
     /* at most every source time and the late grid of the largest q that has one */
-    w.coef_cap = n_tau + (int)ceil(tr->tau_0 * tr->pr.points_per_period * tr->pr.late_q_max / (2. * VF_PI)) + 4;
+    w.coef_cap = n_tau + (int)ceil(tr->tau_0 * tr->pr.points_per_period * tr->pr.late_q_max * tr->pr.late_q_blend /
+                                   (2. * VF_PI)) + 4;
     ok = ok && (w.coef = malloc(sizeof(double) * COEF_N * TR_Q_BLOCK * w.coef_cap)) != NULL;
     if (tr->sgnK != 0) {
       for (int b = 0; b < HYPERSPHERICAL_BATCH; b++)
@@ -536,7 +547,11 @@ static int transfer_compute(struct transfer *tr, const struct background *ba, co
    * |Omega_k| = 0.01. */
   tr->sgnK = ba->sgnK;
   tr->K = ba->K;
-  const double q_first = tr->sgnK == 0 ? pt->k[0] : sqrt(pt->k[0] * pt->k[0] + tr->K), r = sqrt(fabs(tr->K));
+  const double r = sqrt(fabs(tr->K));
+  double q_first = tr->sgnK == 0 ? pt->k[0] : sqrt(pt->k[0] * pt->k[0] + tr->K);
+  /* closed: the first mode's nu is 3 unless the flat grid's first k is above it (nearly flat); then
+   * the first integer nu above it, as the sum over the integers starts there */
+  if (tr->sgnK > 0) q_first = r * ceil(q_first / r * (1. - 1e-12));
   if (tr->sgnK != 0) q_max = sqrt(q_max * q_max + tr->K), tr->q_max_tp = sqrt(tr->q_max_tp * tr->q_max_tp + tr->K);
   double nu_c = 1. / tr->pr.q_logstep;
   if (tr->sgnK > 0) {
