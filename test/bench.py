@@ -5,7 +5,7 @@ Cases: test/bench/<case>.ini on top of test/bench/cosmology.ini. Each case runs 
 fastest run (wall) is reported with its CPU time, the median wall time beside it, and the largest
 peak memory of all runs. The targets are in doc/validation.md; the ratios among them (SFDM / LCDM,
 massive neutrinos / LCDM, lcdm-cl / CLASS, w0wa-cl / CLASS, vfdm-cl / twice class.VFDM, lcdm-t and
-lcdm-cl-t / CLASS) are printed at the end.
+lcdm-cl-t / CLASS, curv-cl / CLASS) are printed at the end.
 usage: test/bench.py [class binary] (default ./class; CLASS_BIN in the environment also works);
 BENCH_CASES="vfdm-cl lcdm-cl" in the environment runs only those cases.
 """
@@ -16,7 +16,7 @@ import tempfile
 import time
 
 CASES = ["lcdm", "lcdm-nu", "vfdm3", "vfdm-light", "sfdm", "lcdm-cl", "lcdm-cl5000", "vfdm-cl", "w0wa-cl",
-         "lcdm-nu-linear", "lcdm-nu-hmcode", "lcdm-nu-halofit", "lcdm-cl-t", "lcdm-t"]
+         "lcdm-nu-linear", "lcdm-nu-hmcode", "lcdm-nu-halofit", "lcdm-cl-t", "lcdm-t", "curv-cl"]
 # CLASS v3.3.4 on this machine kind for the lcdm-cl input (../shared/reference/README.md), wall s
 CLASS_LCDM_CL_WALL = 1.99
 # CLASS v3.3.4 for the w0wa-cl input (with recombination = RECFAST), wall s: not a quiet run but
@@ -35,6 +35,10 @@ CLASS_LCDM_NU_HMCODE_WALL = 1.40
 # l = 500) inputs, quiet, best of 3, wall s (issue 25's targets: at most 0.5 x and 0.8 x)
 CLASS_LCDM_T_WALL = 0.83
 CLASS_LCDM_CL_T_WALL = 2.53
+# CLASS v3.3.4, the curv-cl input (Omega_k = -0.01, lensed C_l to 2500; cosmology.ini and curv-cl.ini
+# in one file, nice), best of 3 alternating with ours under a load of 8-10 on 2 cores (not quiet),
+# wall s (CPU 8.30-8.54 s; ours 9.40-9.58 s wall, 4.52-4.60 s CPU then); issue 27: at most 1 x
+CLASS_CURV_CL_WALL = 15.93
 RUNS = 5
 
 
@@ -99,6 +103,8 @@ def ratio_lines(best):
 
     if "lcdm-t" in best:
         print("lcdm-t / CLASS v3.3.4 (%.2f s) wall: %.2f" % (CLASS_LCDM_T_WALL, best["lcdm-t"] / CLASS_LCDM_T_WALL))
+    if "curv-cl" in best:
+        print("curv-cl / CLASS v3.3.4 (%.2f s, loaded) wall: %.2f" % (CLASS_CURV_CL_WALL, best["curv-cl"] / CLASS_CURV_CL_WALL))
     if "lcdm-cl-t" in best:
         print("lcdm-cl-t / CLASS v3.3.4 (%.2f s) wall: %.2f" % (CLASS_LCDM_CL_T_WALL,
                                                              best["lcdm-cl-t"] / CLASS_LCDM_CL_T_WALL))

@@ -26,7 +26,7 @@ static void precision_defaults(struct transfer_precision *pr) {
   pr->points_per_period = 6;
   pr->late_q_max = 0.05;
   pr->taper_periods = 3;
-  pr->late_q_blend = 1.5;
+  pr->late_q_blend = 1.25;
 }
 
 int transfer_read(struct transfer *tr, struct ini *ini, vf_err *err) {
@@ -371,39 +371,41 @@ static int sources_at_q(const struct transfer *tr, const struct los *ls, struct 
     i_c++;
   /* then to tau_0 on a grid of that step, the sources splined. Beyond late_q_max the late sources
    * oscillate many times against j_l and cancel: the line of sight ends with a taper over
-   * taper_periods of j_l from the end of recombination on (an abrupt end would leave the boundary
-   * term of the oscillating integral, S(tau_c)/q). The taper comes in smoothly in q, from none at
-   * late_q_max to whole at late_q_blend late_q_max (weights b + (1 - b) taper, b from 1 to 0 as a
-   * half cosine): an abrupt switch is a jump in Delta_l(q) that the q grid samples where its nodes
-   * happen to fall (1e-4 in TT at l ~ 650 between two grids). */
+   * taper_periods of j_l from the end of recombination on, on the source times (an abrupt end would
+   * leave the boundary term of the oscillating integral, S(tau_c)/q). The taper comes in smoothly in
+   * q, from none at late_q_max to whole at late_q_blend late_q_max: the grid goes on beyond the
+   * taper with the weight b, which falls from 1 to 0 as a half cosine, and the taper is
+   * b + (1 - b) (1 + cos)/2. An abrupt switch is a jump in Delta_l(q) that the q grid samples where
+   * its nodes happen to fall (2e-4 in TT at l ~ 650 between a flat and a nearly flat grid). */
   const double q_lo = tr->pr.late_q_max, q_hi = tr->pr.late_q_max * tr->pr.late_q_blend;
-  double keep = 1., taper_end = tr->tau_0; /* b, and the end of the taper */
+  double keep = 1., taper_end = tr->tau_0; /* b, and the taper's last source time */
   if (q > q_lo) {
     keep = q >= q_hi ? 0. : 0.5 * (1. + cos(VF_PI * (q - q_lo) / (q_hi - q_lo)));
-    taper_end = fmin(pt->tau_rec_end + tr->pr.taper_periods * 2. * VF_PI / q, tr->tau_0);
+    taper_end = pt->tau_rec_end + tr->pr.taper_periods * 2. * VF_PI / q;
+    while (i_c < n_tau - 1 && pt->tau_src[i_c] < taper_end) i_c++;
+    while (i_c > 0 && pt->tau_src[i_c - 1] >= taper_end) i_c--;
+    taper_end = pt->tau_src[i_c];
   }
-  const double tau_end = keep > 0 ? tr->tau_0 : taper_end; /* the last node with a weight */
-  while (i_c > 0 && pt->tau_src[i_c] > tau_end) i_c--;
   w->n_node = 0;
   for (int i = 0; i <= i_c; i++) {
     double lo = i > 0 ? pt->tau_src[i] - pt->tau_src[i - 1] : 0;
     double hi = i < i_c ? pt->tau_src[i + 1] - pt->tau_src[i] : 0;
     VF_TRY(err, add_node(w, pt->tau_src[i], 0.5 * (lo + hi), w->tt + 3 * i, err));
   }
-  const double tau_c = pt->tau_src[i_c], span = tau_end - tau_c;
-  if (span > 0 && i_c < n_tau - 1) {
+  if (keep > 0 && i_c < n_tau - 1) {
     VF_TRY(err, spline_init(pt->tau_src, w->tt, n_tau, 3, SPLINE_NOT_A_KNOT, w->tt_d2, err));
+    const double tau_c = pt->tau_src[i_c], span = tr->tau_0 - tau_c;
     const int n_f = (int)ceil(span / h_res) + 1;
     const double h = span / (n_f - 1);
     w->node[(size_t)(w->n_node - 1) * NODE_N + NODE_W] += 0.5 * h;
     int hint_tau = i_c;
     for (int f = 1; f < n_f; f++) {
-      double tau = f == n_f - 1 ? tau_end : tau_c + f * h, v[3];
+      double tau = f == n_f - 1 ? tr->tau_0 : tau_c + f * h, v[3];
       VF_TRY(err, spline_eval(pt->tau_src, w->tt, w->tt_d2, n_tau, 3, fmin(tau, pt->tau_src[n_tau - 1]), v, &hint_tau, err));
       VF_TRY(err, add_node(w, tau, f == n_f - 1 ? 0.5 * h : h, v, err));
     }
   }
-  if (keep < 1.)
+  if (q > q_lo)
     for (int i = 0; i < w->n_node; i++) {
       double *nd = w->node + (size_t)i * NODE_N, tau = nd[NODE_TAU];
       if (tau <= pt->tau_rec_end) continue;
