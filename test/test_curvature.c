@@ -16,6 +16,8 @@
 
 #include "chain.h"
 #include "constants.h"
+#include "hmcode.h"
+#include "spline.h"
 #include "testlib.h"
 
 /* the reference cosmology (chain.h) with omega_cdm = 0.12 and `extra`, which may set N_ur (beside a
@@ -373,6 +375,92 @@ static void cl_limit(void) {
   for (int i = 0; i < 5; i++) chain_free(&c[i]);
 }
 
+/* ---- HMcode's growth with curvature ---- */
+
+/* HMcode-2020 against CLASS v3.3.4 at Omega_k = -0.01 differs by 0.30 % rms / 1.45 % max (z = 0, k ~ 9
+ * h/Mpc) fed CLASS's own linear P; flat, 0.005 % / 0.018 % (measured with CLASS at default precision,
+ * not kept). CLASS's HMcode integrates its growth in a background without the curvature term
+ * (external/HMcode/hmcode.c: H^2 = Omega_m a^-3 + Omega_Lambda + (1 - Omega_m - Omega_v - Omega_w) / a^2 with
+ * its Omega_m set to 1 - Omega_v - Omega_w, so the last term is 0), i.e. the growth of the flat universe
+ * with Omega_m / (1 - Omega_k); with that growth in ours the difference falls to 0.029 % / 0.14 %
+ * (measured, not kept). Here the growth ratios D(z) / D(0), z = 1, 2, of HMcode's growth equation (ours:
+ * H^2 with Omega_k a^-2, as Mead et al. 2021) and of that flat twin against the linear growth of our own
+ * perturbations, sqrt(P(k, z) / P(k, 0)) at k = 0.05 - 0.2 / Mpc: ours is off by the flat run's amount
+ * (-1e-4, -2.6e-4: HMcode's growth has no radiation) to 8e-6 (measured), CLASS's background by +3.6e-3 and
+ * +5.9e-3 (measured): CLASS's HMcode is the one off with curvature. */
+static double hm_ratio(const struct hmcode *hm, double z) {
+  double y0, y, x = -log(1. + z);
+  vf_err err;
+  spline_eval1(hm->ln_a, hm->ln_g, hm->d2_ln_g, hm->n_a, x, &y, NULL, &err);
+  spline_eval1(hm->ln_a, hm->ln_g, hm->d2_ln_g, hm->n_a, 0., &y0, NULL, &err);
+  return exp(y - y0);
+}
+
+/* the perturbations' D(z) / D(0) (the mean over k = 0.05 - 0.2 / Mpc; *spread: their range) */
+static double pt_ratio(const struct cosmology *c, double z, double *spread) {
+  double lo = INFINITY, hi = -INFINITY;
+  vf_err err;
+  for (double k = 0.05; k <= 0.2 * 1.0001; k *= 2) {
+    double p0, pz;
+    CHECK(spectra_pk_at(&c->sp, k, 0, 0, &p0, &err) == VF_OK && spectra_pk_at(&c->sp, k, z, 0, &pz, &err) == VF_OK,
+          "%s", err.msg);
+    lo = fmin(lo, sqrt(pz / p0)), hi = fmax(hi, sqrt(pz / p0));
+  }
+  *spread = hi / lo - 1;
+  return 0.5 * (lo + hi);
+}
+
+static struct hmcode_cosmo hm_cosmo(const struct background *ba) {
+  double Om = ba->Omega0_m, Ok = ba->Omega0_k, Ob = ba->Omega0[ba->index_b];
+  struct hmcode_cosmo co = {.h = ba->h, .Omega_m = Om, .Omega_b = Ob, .Omega_cdm = Om - Ob, .Omega_nu = 0,
+                            .Omega_de = 1. - Om - Ok, .Omega_k = Ok, .w0 = -1, .wa = 0, .n_s = 0.9649,
+                            .T_cmb = ba->T_cmb};
+  return co;
+}
+
+static void hmcode_growth(void) {
+  vf_err err;
+  struct cosmology c, flat;
+  const char *pk = "output = mPk\nz_pk = 0, 1, 2\nP_k_max_1/Mpc = 1\n";
+  char text[256];
+  snprintf(text, sizeof text, "Omega_k = -0.01\n%s", pk);
+  int status = run(text, &c, &err);
+  CHECK(status == VF_OK, "Omega_k = -0.01 P(k): %s", err.msg);
+  int status_flat = run(pk, &flat, &err);
+  CHECK(status_flat == VF_OK, "flat P(k): %s", err.msg);
+  if (status != VF_OK || status_flat != VF_OK) {
+    chain_free(&c);
+    return chain_free(&flat);
+  }
+  struct hmcode_cosmo co = hm_cosmo(&c.ba), co_flat = hm_cosmo(&flat.ba);
+  const double Ok = co.Omega_k;
+  struct hmcode_cosmo twin = co; /* CLASS's: no curvature in H, the same matter-to-Lambda ratio */
+  twin.Omega_m /= 1. - Ok, twin.Omega_b /= 1. - Ok, twin.Omega_cdm /= 1. - Ok;
+  twin.Omega_de = 1. - twin.Omega_m, twin.Omega_k = 0;
+  struct hmcode_params par = {.version = HMCODE_2020, .log10_T_heat = 7.8};
+  struct hmcode hm, hm_twin, hm_flat;
+  CHECK(hmcode_init(&co, &par, NULL, &hm, &err) == VF_OK, "hmcode_init: %s", err.msg);
+  CHECK(hmcode_init(&twin, &par, NULL, &hm_twin, &err) == VF_OK, "hmcode_init: %s", err.msg);
+  CHECK(hmcode_init(&co_flat, &par, NULL, &hm_flat, &err) == VF_OK, "hmcode_init: %s", err.msg);
+  for (int z = 1; z <= 2; z++) {
+    double spread, spread_flat, d = pt_ratio(&c, z, &spread), d_flat = pt_ratio(&flat, z, &spread_flat);
+    double ours = hm_ratio(&hm, z) / d - 1, theirs = hm_ratio(&hm_twin, z) / d - 1;
+    double ours_flat = hm_ratio(&hm_flat, z) / d_flat - 1; /* the no-radiation growth's own error */
+    printf("Omega_k = -0.01, D(z = %d) / D(0): perturbations %.6f (k = 0.05 - 0.2 / Mpc: %.1e spread); HMcode's "
+           "growth %+.2e from it (flat: %+.2e, no radiation), CLASS's HMcode background (no curvature) %+.2e\n", z, d,
+           spread, ours, ours_flat, theirs);
+    CHECK(fabs(ours - ours_flat) < 3e-5, "HMcode's growth with curvature: D(%d)/D(0) %.3g from the perturbations', "
+          "flat %.3g", z, ours, ours_flat);
+    CHECK(fabs(theirs - ours) > 3e-3, "CLASS's HMcode background: D(%d)/D(0) %.3g from the perturbations' (ours %.3g)",
+          z, theirs, ours);
+  }
+  hmcode_free(&hm);
+  hmcode_free(&hm_twin);
+  hmcode_free(&hm_flat);
+  chain_free(&c);
+  chain_free(&flat);
+}
+
 /* ---- inputs ---- */
 
 static void inputs(void) {
@@ -425,6 +513,7 @@ int main(void) {
   /* halofit takes Omega_v = 1 - Omega_m(z) - Omega_r(z), curvature included, as CLASS */
   snprintf(root, sizeof root, "%s/nl_", dir);
   against_class_pk(0.01, "non_linear = halofit\n", "curv_nl_halofit_p", root, "pk_nl");
+  hmcode_growth();
   against_class_cl(-0.01, "curv_m");
   against_class_cl(0.01, "curv_p");
   limits();
