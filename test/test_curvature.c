@@ -6,8 +6,8 @@
  * also with a 0.06 eV neutrino (+0.01), PPF w0 = -0.8, wa = -0.6 (-0.01) and a w0 = -0.9, cs2 = 1 fluid (+0.01),
  * and halofit's P_nl (+0.01); the C_l (tCl, pCl, lCl, lensed) against CLASS's cl_ref.pre accuracy built as
  * test/gen_curv_cl_ref.py says (flat cl_ref times CLASS's curved / flat ratio at default precision).
- * Then the limit Omega_k -> 0 from both sides (background; P(k) for Lambda-CDM, the scalar field and the
- * vector field without its shear), the budget rule and the errors. */
+ * Then the limit Omega_k -> 0 from both sides (background; C_l; P(k) for Lambda-CDM, the scalar field and
+ * the vector field without its shear), the budget rule and the errors. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +16,8 @@
 
 #include "chain.h"
 #include "constants.h"
+#include "hmcode.h"
+#include "spline.h"
 #include "testlib.h"
 
 /* the reference cosmology (chain.h) with omega_cdm = 0.12 and `extra`, which may set N_ur (beside a
@@ -250,6 +252,7 @@ static void against_class_background(double Omega_k, const char *name, double th
 /* ---- Omega_k -> 0 from both sides ---- */
 
 static void pk_limit(const char *extra, const char *label);
+static void cl_limit(void);
 
 static void limits(void) {
   vf_err err;
@@ -275,6 +278,7 @@ static void limits(void) {
   double mid_t = 0.5 * (theta[0] + theta[2]) / theta[1] - 1;
   CHECK(fabs(mid_t) < 1e-8, "theta_s around flat: mean %.3g", mid_t);
   for (int i = 0; i < 3; i++) chain_free(&c[i]);
+  cl_limit();
   pk_limit("", "Lambda-CDM");
   pk_limit("omega_cdm = 0.07\nOmega_sf = 0.1\nm_sf = 1e-22\n", "SFDM 1e-22 eV");
   pk_limit("omega_cdm = 0.07\nOmega_vf = 0.1\nm_vf = 1e-22\nvf_geometry = frw\n", "VFDM frw 1e-22 eV");
@@ -317,6 +321,144 @@ static void pk_limit(const char *extra, const char *label) {
   CHECK(worst[1] < 1e-4 && worst[2] < 1e-4, "%s: P(k) at Omega_k = -+1e-5: %.3g, %.3g from flat", label, worst[1],
         worst[2]);
   for (int i = 0; i < 3; i++) chain_free(&c[i]);
+}
+
+/* C_l (T, E, TE, phiphi unlensed; T, E, TE, BB lensed; l <= 2500) at Omega_k = -+1e-5 and -+1e-4 against
+ * flat. Curvature's own effect is linear in Omega_k (the peaks move with d_A): at 1e-5 it reaches 3e-4
+ * in EE at l ~ 2400, and the two sides' difference is 1/10 of that at 1e-4 (to 1e-5 measured). With
+ * it taken out (the 1e-4 runs' antisymmetric part over 10), each side is flat to 5.5e-5 (measured; the
+ * issue's 1e-4), and so is the two sides' mean. Before the line of sight's taper came in smoothly in
+ * q (transfer.c) the mean was 2.1e-4 off at l ~ 650; Omega_k = -1e-4 stopped (a non-integer first nu). */
+static void cl_limit(void) {
+  vf_err err;
+  static struct cosmology c[5];
+  const double Ok[5] = {0., -1e-5, 1e-5, -1e-4, 1e-4};
+  int ok = 1;
+  for (int i = 0; i < 5; i++) {
+    char text[256];
+    snprintf(text, sizeof text, "Omega_k = %g\n" CL, Ok[i]);
+    int status = run(text, &c[i], &err);
+    CHECK(status == VF_OK, "C_l at Omega_k = %g: %s", Ok[i], err.msg);
+    ok &= status == VF_OK;
+  }
+  const char *name[8] = {"TT", "EE", "TE", "phiphi", "lensed TT", "lensed EE", "lensed TE", "lensed BB"};
+  for (int s = 0; ok && s < 8; s++) {
+    const double *v[5], *tt = c[0].hr.cl[CL_TT], *ee = c[0].hr.cl[CL_EE];
+    for (int i = 0; i < 5; i++) {
+      const struct cosmology *x = &c[i];
+      const double *u[8] = {x->hr.cl[CL_TT], x->hr.cl[CL_EE], x->hr.cl[CL_TE], x->hr.cl[CL_PP],
+                            x->le.tt,        x->le.ee,        x->le.te,        x->le.bb};
+      v[i] = u[s];
+    }
+    if (s >= 4) tt = c[0].le.tt, ee = c[0].le.ee;
+    double mean = 0, side = 0, lin = 0, own = 0;
+    int l_mean = 0, l_side = 0;
+    for (int l = 2; l <= L_TOP; l++) {
+      double den = (s == 2 || s == 6) ? sqrt(tt[l] * ee[l]) : v[0][l];
+      double dm = (v[1][l] - v[0][l]) / den, dp = (v[2][l] - v[0][l]) / den;
+      double a10 = 0.5 * (v[4][l] - v[3][l]) / den / 10.; /* curvature's own effect at 1e-5, from 1e-4 */
+      if (fabs(0.5 * (dm + dp)) > mean) mean = fabs(0.5 * (dm + dp)), l_mean = l;
+      double r = fmax(fabs(dp - a10), fabs(dm + a10));
+      if (r > side) side = r, l_side = l;
+      lin = fmax(lin, fabs(0.5 * (dp - dm) - a10));
+      own = fmax(own, fabs(a10));
+    }
+    printf("C_l limit, %-9s at Omega_k = -+1e-5: the two sides' mean from flat %.2e (l = %d); curvature's own "
+           "(linear) effect up to %.2e, each side without it from flat %.2e (l = %d); linearity %.1e\n",
+           name[s], mean, l_mean, own, side, l_side, lin);
+    CHECK(mean < 1e-4 && side < 1e-4, "C_l limit %s: mean %.3g (l = %d), side %.3g (l = %d)", name[s], mean, l_mean,
+          side, l_side);
+    CHECK(lin < 2e-5, "C_l limit %s: the two sides' difference not linear in Omega_k: %.3g", name[s], lin);
+    /* the curved line of sight did run: its own effect is there (phiphi and BB 3.3e-5, 5.3e-5 at 1e-5) */
+    CHECK(own > 1e-5, "C_l limit %s: no effect of curvature (%.3g)", name[s], own);
+  }
+  for (int i = 0; i < 5; i++) chain_free(&c[i]);
+}
+
+/* ---- HMcode's growth with curvature ---- */
+
+/* HMcode-2020 against CLASS v3.3.4 at Omega_k = -0.01 differs by 0.30 % rms / 1.45 % max (z = 0, k ~ 9
+ * h/Mpc) fed CLASS's own linear P; flat, 0.005 % / 0.018 % (measured with CLASS at default precision,
+ * not kept). CLASS's HMcode integrates its growth in a background without the curvature term
+ * (external/HMcode/hmcode.c: H^2 = Omega_m a^-3 + Omega_Lambda + (1 - Omega_m - Omega_v - Omega_w) / a^2 with
+ * its Omega_m set to 1 - Omega_v - Omega_w, so the last term is 0), i.e. the growth of the flat universe
+ * with Omega_m / (1 - Omega_k); with that growth in ours the difference falls to 0.029 % / 0.14 %
+ * (measured, not kept). Here the growth ratios D(z) / D(0), z = 1, 2, of HMcode's growth equation (ours:
+ * H^2 with Omega_k a^-2, as Mead et al. 2021) and of that flat twin against the linear growth of our own
+ * perturbations, sqrt(P(k, z) / P(k, 0)) at k = 0.05 - 0.2 / Mpc: ours is off by the flat run's amount
+ * (-1e-4, -2.6e-4: HMcode's growth has no radiation) to 8e-6 (measured), CLASS's background by +3.6e-3 and
+ * +5.9e-3 (measured): CLASS's HMcode is the one off with curvature. */
+static double hm_ratio(const struct hmcode *hm, double z) {
+  double y0, y, x = -log(1. + z);
+  vf_err err;
+  spline_eval1(hm->ln_a, hm->ln_g, hm->d2_ln_g, hm->n_a, x, &y, NULL, &err);
+  spline_eval1(hm->ln_a, hm->ln_g, hm->d2_ln_g, hm->n_a, 0., &y0, NULL, &err);
+  return exp(y - y0);
+}
+
+/* the perturbations' D(z) / D(0) (the mean over k = 0.05 - 0.2 / Mpc; *spread: their range) */
+static double pt_ratio(const struct cosmology *c, double z, double *spread) {
+  double lo = INFINITY, hi = -INFINITY;
+  vf_err err;
+  for (double k = 0.05; k <= 0.2 * 1.0001; k *= 2) {
+    double p0, pz;
+    CHECK(spectra_pk_at(&c->sp, k, 0, 0, &p0, &err) == VF_OK && spectra_pk_at(&c->sp, k, z, 0, &pz, &err) == VF_OK,
+          "%s", err.msg);
+    lo = fmin(lo, sqrt(pz / p0)), hi = fmax(hi, sqrt(pz / p0));
+  }
+  *spread = hi / lo - 1;
+  return 0.5 * (lo + hi);
+}
+
+static struct hmcode_cosmo hm_cosmo(const struct background *ba) {
+  double Om = ba->Omega0_m, Ok = ba->Omega0_k, Ob = ba->Omega0[ba->index_b];
+  struct hmcode_cosmo co = {.h = ba->h, .Omega_m = Om, .Omega_b = Ob, .Omega_cdm = Om - Ob, .Omega_nu = 0,
+                            .Omega_de = 1. - Om - Ok, .Omega_k = Ok, .w0 = -1, .wa = 0, .n_s = 0.9649,
+                            .T_cmb = ba->T_cmb};
+  return co;
+}
+
+static void hmcode_growth(void) {
+  vf_err err;
+  struct cosmology c, flat;
+  const char *pk = "output = mPk\nz_pk = 0, 1, 2\nP_k_max_1/Mpc = 1\n";
+  char text[256];
+  snprintf(text, sizeof text, "Omega_k = -0.01\n%s", pk);
+  int status = run(text, &c, &err);
+  CHECK(status == VF_OK, "Omega_k = -0.01 P(k): %s", err.msg);
+  int status_flat = run(pk, &flat, &err);
+  CHECK(status_flat == VF_OK, "flat P(k): %s", err.msg);
+  if (status != VF_OK || status_flat != VF_OK) {
+    chain_free(&c);
+    return chain_free(&flat);
+  }
+  struct hmcode_cosmo co = hm_cosmo(&c.ba), co_flat = hm_cosmo(&flat.ba);
+  const double Ok = co.Omega_k;
+  struct hmcode_cosmo twin = co; /* CLASS's: no curvature in H, the same matter-to-Lambda ratio */
+  twin.Omega_m /= 1. - Ok, twin.Omega_b /= 1. - Ok, twin.Omega_cdm /= 1. - Ok;
+  twin.Omega_de = 1. - twin.Omega_m, twin.Omega_k = 0;
+  struct hmcode_params par = {.version = HMCODE_2020, .log10_T_heat = 7.8};
+  struct hmcode hm, hm_twin, hm_flat;
+  CHECK(hmcode_init(&co, &par, NULL, &hm, &err) == VF_OK, "hmcode_init: %s", err.msg);
+  CHECK(hmcode_init(&twin, &par, NULL, &hm_twin, &err) == VF_OK, "hmcode_init: %s", err.msg);
+  CHECK(hmcode_init(&co_flat, &par, NULL, &hm_flat, &err) == VF_OK, "hmcode_init: %s", err.msg);
+  for (int z = 1; z <= 2; z++) {
+    double spread, spread_flat, d = pt_ratio(&c, z, &spread), d_flat = pt_ratio(&flat, z, &spread_flat);
+    double ours = hm_ratio(&hm, z) / d - 1, theirs = hm_ratio(&hm_twin, z) / d - 1;
+    double ours_flat = hm_ratio(&hm_flat, z) / d_flat - 1; /* the no-radiation growth's own error */
+    printf("Omega_k = -0.01, D(z = %d) / D(0): perturbations %.6f (k = 0.05 - 0.2 / Mpc: %.1e spread); HMcode's "
+           "growth %+.2e from it (flat: %+.2e, no radiation), CLASS's HMcode background (no curvature) %+.2e\n", z, d,
+           spread, ours, ours_flat, theirs);
+    CHECK(fabs(ours - ours_flat) < 3e-5, "HMcode's growth with curvature: D(%d)/D(0) %.3g from the perturbations', "
+          "flat %.3g", z, ours, ours_flat);
+    CHECK(fabs(theirs - ours) > 3e-3, "CLASS's HMcode background: D(%d)/D(0) %.3g from the perturbations' (ours %.3g)",
+          z, theirs, ours);
+  }
+  hmcode_free(&hm);
+  hmcode_free(&hm_twin);
+  hmcode_free(&hm_flat);
+  chain_free(&c);
+  chain_free(&flat);
 }
 
 /* ---- inputs ---- */
@@ -371,6 +513,7 @@ int main(void) {
   /* halofit takes Omega_v = 1 - Omega_m(z) - Omega_r(z), curvature included, as CLASS */
   snprintf(root, sizeof root, "%s/nl_", dir);
   against_class_pk(0.01, "non_linear = halofit\n", "curv_nl_halofit_p", root, "pk_nl");
+  hmcode_growth();
   against_class_cl(-0.01, "curv_m");
   against_class_cl(0.01, "curv_p");
   limits();

@@ -26,6 +26,7 @@ static void precision_defaults(struct transfer_precision *pr) {
   pr->points_per_period = 6;
   pr->late_q_max = 0.05;
   pr->taper_periods = 3;
+  pr->late_q_blend = 1.25;
 }
 
 int transfer_read(struct transfer *tr, struct ini *ini, vf_err *err) {
@@ -48,6 +49,7 @@ int transfer_read(struct transfer *tr, struct ini *ini, vf_err *err) {
       {"transfer_points_per_period", &pr->points_per_period, 2., 1000.},
       {"transfer_late_q_max", &pr->late_q_max, 0., 10.},
       {"transfer_taper_periods", &pr->taper_periods, 0.5, 1000.},
+      {"transfer_late_q_blend", &pr->late_q_blend, 1.01, 100.},
   };
   for (size_t i = 0; i < sizeof reals / sizeof reals[0]; i++) {
     VF_TRY(err, ini_get_double(ini, reals[i].key, reals[i].value, NULL, err));
@@ -151,8 +153,10 @@ struct los_work {
   double *coef;           /* per q of a block, per node: x and the coefficients of j and j' */
   int n_coef[TR_Q_BLOCK]; /* nodes with coefficients, per q of the block */
   int coef_cap;           /* nodes per q that coef has room for */
-  double *phi, *dphi;     /* curved space: Phi_l^nu and dPhi_l/dchi, l = 0 .. l_max + 1 */
+  double *phi[HYPERSPHERICAL_BATCH], *dphi[HYPERSPHERICAL_BATCH]; /* curved space: Phi_l^nu and dPhi_l/dchi at a
+                                                                   * batch of nodes, l = 0 .. l_max + 1 */
   double *sum;            /* curved space: 2 n_l sums (T, E) */
+  struct hyperspherical_coef hc; /* curved space: the recurrences' coefficients at this q's nu */
 };
 
 enum { NODE_TAU, NODE_W, NODE_T0, NODE_T1, NODE_PI, NODE_N };
@@ -219,19 +223,30 @@ static int los_curved(const struct transfer *tr, struct los_work *w, const doubl
   double *sum_t = w->sum, *sum_e = w->sum + tr->n_l;
   for (int il = 0; il < tr->n_l; il++) sum_t[il] = sum_e[il] = 0;
   const int l_top = tr->l[tr->n_l - 1];
-  for (int i = 0; i < n_coef; i++) {
-    const double *c = coef + (size_t)i * COEF_N;
-    double chi = c[COEF_X], sK = tr->sgnK > 0 ? sin(chi) : sinh(chi);
-    double reach = 1.3 * nu * sK + 40.;
-    int l_cap = reach < l_top ? (int)reach : l_top;
-    if (l_cap < tr->l[0]) continue;
-    VF_TRY(err, hyperspherical_phi(tr->sgnK, nu, chi, l_cap, w->phi, w->dphi, err));
-    for (int il = 0; il < tr->n_l && tr->l[il] <= l_cap; il++) {
-      const int l = tr->l[il];
-      double ph = w->phi[l], d = dk * w->dphi[l];
-      sum_t[il] += ph * (c[COEF_J] + l * (l + 1.) * c[COEF_J_LL]) + d * c[COEF_DJ];
-      sum_e[il] += ph * c[COEF_E];
+  /* the nodes in batches of HYPERSPHERICAL_BATCH (hyperspherical.h) */
+  int idx[HYPERSPHERICAL_BATCH], cap[HYPERSPHERICAL_BATCH], n_b = 0;
+  double chi_b[HYPERSPHERICAL_BATCH];
+  for (int i = 0; i <= n_coef; i++) {
+    if (i < n_coef) {
+      double chi = coef[(size_t)i * COEF_N + COEF_X], sK = tr->sgnK > 0 ? sin(chi) : sinh(chi);
+      double reach = 1.3 * nu * sK + 40.;
+      int l_cap = reach < l_top ? (int)reach : l_top;
+      if (l_cap < tr->l[0]) continue;
+      idx[n_b] = i, cap[n_b] = l_cap, chi_b[n_b] = chi;
+      if (++n_b < HYPERSPHERICAL_BATCH) continue;
     }
+    if (n_b == 0) break;
+    VF_TRY(err, hyperspherical_phi_batch(&w->hc, n_b, chi_b, cap, w->phi, w->dphi, tr->n_l, tr->l, err));
+    for (int b = 0; b < n_b; b++) {
+      const double *c = coef + (size_t)idx[b] * COEF_N, *phi = w->phi[b], *dphi = w->dphi[b];
+      for (int il = 0; il < tr->n_l && tr->l[il] <= cap[b]; il++) {
+        const int l = tr->l[il];
+        double ph = phi[l], d = dk * dphi[l];
+        sum_t[il] += ph * (c[COEF_J] + l * (l + 1.) * c[COEF_J_LL]) + d * c[COEF_DJ];
+        sum_e[il] += ph * c[COEF_E];
+      }
+    }
+    n_b = 0;
   }
   for (int il = 0; il < tr->n_l; il++) {
     const int l = tr->l[il];
@@ -282,7 +297,7 @@ static int los_lensing(const struct transfer *tr, const struct los *ls, struct l
   int hint = 0, n_l = 0; /* the multipoles that reach this q: q <= phi_q_max_over_l (l + 25) */
   while (n_l < tr->n_l_phi && q <= tr->pr.phi_q_max_over_l * (tr->l[n_l] + 25.)) n_l++;
   /* curved: sinn in the kernel and Phi_l^nu(sqrt|K| chi) (transfer.h) */
-  const double r = sqrt(fabs(tr->K)), nu = tr->sgnK != 0 ? nu_of_q(tr, q) : 0;
+  const double r = sqrt(fabs(tr->K));
   const double sinn_star = tr->sgnK == 0 ? chi_star : (tr->sgnK > 0 ? sin(r * chi_star) : sinh(r * chi_star)) / r;
   for (int f = 1; f < n_f - 1; f++) { /* the kernel vanishes at both ends */
     double chi = f * h, tau = tr->tau_0 - chi, pp;
@@ -299,8 +314,8 @@ static int los_lensing(const struct transfer *tr, const struct los *ls, struct l
     double s_to = tr->sgnK > 0 ? sin(r * (chi_star - chi)) / r : sinh(r * (chi_star - chi)) / r;
     double kernel = -h * pp * s_to / (sinn_star * s);
     if (n_l == 0) continue;
-    VF_TRY(err, hyperspherical_phi(tr->sgnK, nu, r * chi, tr->l[n_l - 1], w->phi, NULL, err));
-    for (int il = 0; il < n_l; il++) tr->delta[((size_t)TR_PHI * tr->n_l + il) * tr->n_q + iq] += kernel * w->phi[tr->l[il]];
+    VF_TRY(err, hyperspherical_phi_at(&w->hc, r * chi, tr->l[n_l - 1], w->phi[0], NULL, err));
+    for (int il = 0; il < n_l; il++) tr->delta[((size_t)TR_PHI * tr->n_l + il) * tr->n_q + iq] += kernel * w->phi[0][tr->l[il]];
   }
   return VF_OK;
 }
@@ -325,9 +340,9 @@ static int add_node(struct los_work *w, double tau, double weight, const double 
 
 /* The sources at q, with S_T0's ISW term e^-kappa (phi + psi)' from the spline in tau, as
  * integration nodes: the source times while their step resolves j_l (q h <= 2 pi /
- * points_per_period), then, for q <= late_q_max, a grid of that step splined from the sources
- * (reionisation, late ISW); beyond late_q_max these oscillate many times over a source that
- * varies slowly, and cancel (late_q_max is measured in the tests). */
+ * points_per_period), then a grid of that step splined from the sources (reionisation, late ISW)
+ * to tau_0, or beyond late_q_max to the end of a taper (below: these late sources oscillate many
+ * times over a source that varies slowly, and cancel; late_q_max is measured in the tests). */
 static int sources_at_q(const struct transfer *tr, const struct los *ls, struct los_work *w, double q, double k,
                         int *hint, vf_err *err) {
   const struct perturbations *pt = ls->pt;
@@ -356,13 +371,18 @@ static int sources_at_q(const struct transfer *tr, const struct los *ls, struct 
   int i_c = 0;
   while (i_c < n_tau - 1 && (pt->tau_src[i_c + 1] <= pt->tau_rec_end || pt->tau_src[i_c + 1] - pt->tau_src[i_c] <= h_res))
     i_c++;
-  /* beyond late_q_max the line of sight ends with a taper over taper_periods of j_l from the end of
-   * recombination on: an abrupt end would leave the boundary term of the oscillating integral,
-   * S(tau_c)/q */
-  int taper = 0;
-  double taper_end = 0;
-  if (q > tr->pr.late_q_max && i_c < n_tau - 1) {
-    taper = 1;
+  /* then to tau_0 on a grid of that step, the sources splined. Beyond late_q_max the late sources
+   * oscillate many times against j_l and cancel: the line of sight ends with a taper over
+   * taper_periods of j_l from the end of recombination on, on the source times (an abrupt end would
+   * leave the boundary term of the oscillating integral, S(tau_c)/q). The taper comes in smoothly in
+   * q, from none at late_q_max to whole at late_q_blend late_q_max: the grid goes on beyond the
+   * taper with the weight b, which falls from 1 to 0 as a half cosine, and the taper is
+   * b + (1 - b) (1 + cos)/2. An abrupt switch is a jump in Delta_l(q) that the q grid samples where
+   * its nodes happen to fall (2e-4 in TT at l ~ 650 between a flat and a nearly flat grid). */
+  const double q_lo = tr->pr.late_q_max, q_hi = tr->pr.late_q_max * tr->pr.late_q_blend;
+  double keep = 1., taper_end = tr->tau_0; /* b, and the taper's last source time */
+  if (q > q_lo) {
+    keep = q >= q_hi ? 0. : 0.5 * (1. + cos(VF_PI * (q - q_lo) / (q_hi - q_lo)));
     taper_end = pt->tau_rec_end + tr->pr.taper_periods * 2. * VF_PI / q;
     while (i_c < n_tau - 1 && pt->tau_src[i_c] < taper_end) i_c++;
     while (i_c > 0 && pt->tau_src[i_c - 1] >= taper_end) i_c--;
@@ -372,23 +392,28 @@ static int sources_at_q(const struct transfer *tr, const struct los *ls, struct 
   for (int i = 0; i <= i_c; i++) {
     double lo = i > 0 ? pt->tau_src[i] - pt->tau_src[i - 1] : 0;
     double hi = i < i_c ? pt->tau_src[i + 1] - pt->tau_src[i] : 0;
-    double weight = 0.5 * (lo + hi);
-    if (taper && pt->tau_src[i] > pt->tau_rec_end)
-      weight *= 0.5 * (1. + cos(VF_PI * (pt->tau_src[i] - pt->tau_rec_end) / (taper_end - pt->tau_rec_end)));
-    VF_TRY(err, add_node(w, pt->tau_src[i], weight, w->tt + 3 * i, err));
+    VF_TRY(err, add_node(w, pt->tau_src[i], 0.5 * (lo + hi), w->tt + 3 * i, err));
   }
-  if (i_c == n_tau - 1 || q > tr->pr.late_q_max) return VF_OK;
-  VF_TRY(err, spline_init(pt->tau_src, w->tt, n_tau, 3, SPLINE_NOT_A_KNOT, w->tt_d2, err));
-  const double tau_c = pt->tau_src[i_c], span = tr->tau_0 - tau_c;
-  const int n_f = (int)ceil(span / h_res) + 1;
-  const double h = span / (n_f - 1);
-  w->node[(size_t)(w->n_node - 1) * NODE_N + NODE_W] += 0.5 * h;
-  int hint_tau = i_c;
-  for (int f = 1; f < n_f; f++) {
-    double tau = f == n_f - 1 ? tr->tau_0 : tau_c + f * h, v[3];
-    VF_TRY(err, spline_eval(pt->tau_src, w->tt, w->tt_d2, n_tau, 3, fmin(tau, pt->tau_src[n_tau - 1]), v, &hint_tau, err));
-    VF_TRY(err, add_node(w, tau, f == n_f - 1 ? 0.5 * h : h, v, err));
+  if (keep > 0 && i_c < n_tau - 1) {
+    VF_TRY(err, spline_init(pt->tau_src, w->tt, n_tau, 3, SPLINE_NOT_A_KNOT, w->tt_d2, err));
+    const double tau_c = pt->tau_src[i_c], span = tr->tau_0 - tau_c;
+    const int n_f = (int)ceil(span / h_res) + 1;
+    const double h = span / (n_f - 1);
+    w->node[(size_t)(w->n_node - 1) * NODE_N + NODE_W] += 0.5 * h;
+    int hint_tau = i_c;
+    for (int f = 1; f < n_f; f++) {
+      double tau = f == n_f - 1 ? tr->tau_0 : tau_c + f * h, v[3];
+      VF_TRY(err, spline_eval(pt->tau_src, w->tt, w->tt_d2, n_tau, 3, fmin(tau, pt->tau_src[n_tau - 1]), v, &hint_tau, err));
+      VF_TRY(err, add_node(w, tau, f == n_f - 1 ? 0.5 * h : h, v, err));
+    }
   }
+  if (q > q_lo)
+    for (int i = 0; i < w->n_node; i++) {
+      double *nd = w->node + (size_t)i * NODE_N, tau = nd[NODE_TAU];
+      if (tau <= pt->tau_rec_end) continue;
+      double taper = tau >= taper_end ? 0. : 0.5 * (1. + cos(VF_PI * (tau - pt->tau_rec_end) / (taper_end - pt->tau_rec_end)));
+      nd[NODE_W] *= keep + (1. - keep) * taper;
+    }
   return VF_OK;
 }
 
@@ -409,12 +434,15 @@ static int compute_all_q(struct transfer *tr, struct los *ls, vf_err *err) {
       w.pl = w.pp, w.pl_d2 = w.pp_d2;
     ok = ok && (w.tt = malloc(sizeof(double) * 3 * n_tau)) != NULL && (w.tt_d2 = malloc(sizeof(double) * 3 * n_tau)) != NULL;
     /* at most every source time and the late grid of the largest q that has one */
-    w.coef_cap = n_tau + (int)ceil(tr->tau_0 * tr->pr.points_per_period * tr->pr.late_q_max / (2. * VF_PI)) + 4;
+    w.coef_cap = n_tau + (int)ceil(tr->tau_0 * tr->pr.points_per_period * tr->pr.late_q_max * tr->pr.late_q_blend /
+                                   (2. * VF_PI)) + 4;
     ok = ok && (w.coef = malloc(sizeof(double) * COEF_N * TR_Q_BLOCK * w.coef_cap)) != NULL;
-    if (tr->sgnK != 0)
-      ok = ok && (w.phi = malloc(sizeof(double) * (tr->l_max + 2))) != NULL &&
-           (w.dphi = malloc(sizeof(double) * (tr->l_max + 2))) != NULL &&
-           (w.sum = malloc(sizeof(double) * 2 * tr->n_l)) != NULL;
+    if (tr->sgnK != 0) {
+      for (int b = 0; b < HYPERSPHERICAL_BATCH; b++)
+        ok = ok && (w.phi[b] = malloc(sizeof(double) * (tr->l_max + 2))) != NULL &&
+             (w.dphi[b] = malloc(sizeof(double) * (tr->l_max + 2))) != NULL;
+      ok = ok && (w.sum = malloc(sizeof(double) * 2 * tr->n_l)) != NULL;
+    }
     if (!ok) vf_err_set(&local, __FILE__, __LINE__, __func__, "transfer: out of memory for %d source times", n_tau);
     int hint = 0;
     const int n_block = (tr->n_q + TR_Q_BLOCK - 1) / TR_Q_BLOCK;
@@ -424,6 +452,11 @@ static int compute_all_q(struct transfer *tr, struct los *ls, vf_err *err) {
       for (int b = 0; b < TR_Q_BLOCK && iq0 + b < tr->n_q && ok; b++) {
         int iq = iq0 + b;
         double q = tr->q[iq], k = tr->k_of_q[iq];
+        if (tr->sgnK != 0 &&
+            hyperspherical_coef_set(&w.hc, tr->sgnK, nu_of_q(tr, q), tr->l[tr->n_l - 1], &local) != VF_OK) {
+          ok = 0;
+          break;
+        }
         if (sources_at_q(tr, ls, &w, q, k, &hint, &local) != VF_OK ||
             (tr->has[TR_PHI] && los_lensing(tr, ls, &w, q, iq, &local) != VF_OK)) {
           ok = 0;
@@ -467,9 +500,12 @@ static int compute_all_q(struct transfer *tr, struct los *ls, vf_err *err) {
     free(w.tt_d2);
     free(w.node);
     free(w.coef);
-    free(w.phi);
-    free(w.dphi);
+    for (int b = 0; b < HYPERSPHERICAL_BATCH; b++) {
+      free(w.phi[b]);
+      free(w.dphi[b]);
+    }
     free(w.sum);
+    hyperspherical_coef_free(&w.hc);
   }
   if (status != VF_OK) vf_err_push(err, __FILE__, __LINE__, __func__);
   return status;
@@ -515,7 +551,11 @@ static int transfer_compute(struct transfer *tr, const struct background *ba, co
    * |Omega_k| = 0.01. */
   tr->sgnK = ba->sgnK;
   tr->K = ba->K;
-  const double q_first = tr->sgnK == 0 ? pt->k[0] : sqrt(pt->k[0] * pt->k[0] + tr->K), r = sqrt(fabs(tr->K));
+  const double r = sqrt(fabs(tr->K));
+  double q_first = tr->sgnK == 0 ? pt->k[0] : sqrt(pt->k[0] * pt->k[0] + tr->K);
+  /* closed: the first mode's nu is 3 unless the flat grid's first k is above it (nearly flat); then
+   * the first integer nu above it, as the sum over the integers starts there */
+  if (tr->sgnK > 0) q_first = r * ceil(q_first / r * (1. - 1e-12));
   if (tr->sgnK != 0) q_max = sqrt(q_max * q_max + tr->K), tr->q_max_tp = sqrt(tr->q_max_tp * tr->q_max_tp + tr->K);
   double nu_c = 1. / tr->pr.q_logstep;
   if (tr->sgnK > 0) {
