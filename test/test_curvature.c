@@ -18,6 +18,7 @@
 #include "constants.h"
 #include "hmcode.h"
 #include "spline.h"
+#include "pk_table.h"
 #include "testlib.h"
 
 /* the reference cosmology (chain.h) with omega_cdm = 0.12 and `extra`, which may set N_ur (beside a
@@ -33,49 +34,6 @@ static int run(const char *extra, struct cosmology *c, vf_err *err) {
 
 /* ---- P(k) against CLASS pk_ref_v3 (compare_pk.py's measure, as test_fld.c) ---- */
 
-#define MAX_ROWS 4096
-struct table {
-  int n;
-  double k[MAX_ROWS], v[MAX_ROWS];
-};
-
-static int load(const char *path, struct table *t) {
-  FILE *f = fopen(path, "r");
-  if (f == NULL) return 0;
-  char line[1024];
-  t->n = 0;
-  while (fgets(line, sizeof line, f) && t->n < MAX_ROWS)
-    if (line[0] != '#' && sscanf(line, "%lf %lf", &t->k[t->n], &t->v[t->n]) == 2) t->n++;
-  fclose(f);
-  return t->n > 1;
-}
-
-static double interp_loglog(const struct table *t, double k) {
-  int i = 0;
-  while (i < t->n - 2 && t->k[i + 1] < k) i++;
-  double u = log(k / t->k[i]) / log(t->k[i + 1] / t->k[i]);
-  return exp((1 - u) * log(t->v[i]) + u * log(t->v[i + 1]));
-}
-
-/* on the sparser grid, the denser interpolated linearly in log k - log P, 1e-4 <= k <= 10 h/Mpc */
-static void compare_pk(const struct table *ours, const struct table *ref, double *rms, double *worst) {
-  double d_ours = (ours->n - 1) / log10(ours->k[ours->n - 1] / ours->k[0]);
-  double d_ref = (ref->n - 1) / log10(ref->k[ref->n - 1] / ref->k[0]);
-  const struct table *grid = d_ours <= d_ref ? ours : ref, *other = grid == ours ? ref : ours;
-  double sum = 0;
-  int n = 0;
-  *worst = 0;
-  for (int i = 0; i < grid->n; i++) {
-    double k = grid->k[i];
-    if (k < 1e-4 || k > 10 || k < other->k[0] || k > other->k[other->n - 1]) continue;
-    double p = interp_loglog(other, k), e = grid == ours ? grid->v[i] / p - 1 : p / grid->v[i] - 1;
-    sum += e * e;
-    n++;
-    *worst = fmax(*worst, fabs(e));
-  }
-  *rms = n > 0 ? sqrt(sum / n) : INFINITY;
-}
-
 /* extra: the species beside curvature (massive neutrinos, dark energy), as in test/data/<name>.ini */
 static void against_class_pk(double Omega_k, const char *extra, const char *name, const char *root, const char *suffix) {
   vf_err err;
@@ -87,17 +45,17 @@ static void against_class_pk(double Omega_k, const char *extra, const char *name
   if (status != VF_OK) return chain_free(&c);
   CHECK(spectra_write(&c.sp, &c.pt, &c.ba, root, 1, 0, &err) == VF_OK, "write: %s", err.msg);
   CHECK(nonlinear_write(&c.nl, &c.pt, root, 1, &err) == VF_OK, "write: %s", err.msg);
-  static struct table ours, ref;
+  static struct pk_table ours, ref;
   for (int iz = 1; iz <= 2; iz++) {
     char path[512], ref_path[512];
     snprintf(path, sizeof path, "%sz%d_%s.dat", root, iz, suffix);
     snprintf(ref_path, sizeof ref_path, "test/data/%s_z%d_%s.dat", name, iz, suffix);
-    if (!load(path, &ours) || !load(ref_path, &ref)) {
+    if (!pk_table_load(path, 1, &ours) || !pk_table_load(ref_path, 1, &ref)) {
       CHECK(0, "cannot read %s or %s", path, ref_path);
       continue;
     }
     double rms, worst;
-    compare_pk(&ours, &ref, &rms, &worst);
+    pk_table_compare(&ours, &ref, &rms, &worst);
     printf("%s: %s z = %d against CLASS pk_ref_v3: rms %.4f %%, largest %.4f %% (issue: 0.05 %%, 0.15 %%)\n", name,
            suffix, iz == 1 ? 0 : 2, 100 * rms, 100 * worst);
     CHECK(rms <= 5e-4 && worst <= 1.5e-3, "Omega_k = %g z%d: rms %.4f %%, largest %.4f %%", Omega_k, iz, 100 * rms,

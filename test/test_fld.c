@@ -15,6 +15,7 @@
 
 #include "chain.h"
 #include "constants.h"
+#include "pk_table.h"
 #include "testlib.h"
 
 static char root[256];
@@ -34,49 +35,6 @@ static int run(const char *extra, struct cosmology *c, vf_err *err) {
 
 /* ---- P(k) and background against CLASS pk_ref ---- */
 
-#define MAX_ROWS 4096
-struct table {
-  int n;
-  double k[MAX_ROWS], v[MAX_ROWS];
-};
-
-static int load(const char *path, struct table *t) {
-  FILE *f = fopen(path, "r");
-  if (f == NULL) return 0;
-  char line[1024];
-  t->n = 0;
-  while (fgets(line, sizeof line, f) && t->n < MAX_ROWS)
-    if (line[0] != '#' && sscanf(line, "%lf %lf", &t->k[t->n], &t->v[t->n]) == 2) t->n++;
-  fclose(f);
-  return t->n > 1;
-}
-
-static double interp_loglog(const struct table *t, double k) {
-  int i = 0;
-  while (i < t->n - 2 && t->k[i + 1] < k) i++;
-  double u = log(k / t->k[i]) / log(t->k[i + 1] / t->k[i]);
-  return exp((1 - u) * log(t->v[i]) + u * log(t->v[i + 1]));
-}
-
-/* compare_pk.py's measure */
-static void compare_pk(const struct table *ours, const struct table *ref, double *rms, double *worst) {
-  double d_ours = (ours->n - 1) / log10(ours->k[ours->n - 1] / ours->k[0]);
-  double d_ref = (ref->n - 1) / log10(ref->k[ref->n - 1] / ref->k[0]);
-  const struct table *grid = d_ours <= d_ref ? ours : ref, *other = grid == ours ? ref : ours;
-  double sum = 0;
-  int n = 0;
-  *worst = 0;
-  for (int i = 0; i < grid->n; i++) {
-    double k = grid->k[i];
-    if (k < 1e-4 || k > 10 || k < other->k[0] || k > other->k[other->n - 1]) continue;
-    double p = interp_loglog(other, k), e = grid == ours ? grid->v[i] / p - 1 : p / grid->v[i] - 1;
-    sum += e * e;
-    n++;
-    *worst = fmax(*worst, fabs(e));
-  }
-  *rms = n > 0 ? sqrt(sum / n) : INFINITY;
-}
-
 static void against_class_pk(const char *extra, const char *name, const char *label) {
   vf_err err;
   struct cosmology c;
@@ -86,17 +44,17 @@ static void against_class_pk(const char *extra, const char *name, const char *la
   CHECK(status == VF_OK, "%s: %s", label, err.msg);
   if (status != VF_OK) return chain_free(&c);
   CHECK(spectra_write(&c.sp, &c.pt, &c.ba, root, 1, 0, &err) == VF_OK, "write: %s", err.msg);
-  static struct table ours, ref;
+  static struct pk_table ours, ref;
   for (int iz = 1; iz <= 2; iz++) {
     char path[512], ref_path[512];
     snprintf(path, sizeof path, "%sz%d_pk.dat", root, iz);
     snprintf(ref_path, sizeof ref_path, "test/data/%s_z%d_pk.dat", name, iz);
-    if (!load(path, &ours) || !load(ref_path, &ref)) {
+    if (!pk_table_load(path, 1, &ours) || !pk_table_load(ref_path, 1, &ref)) {
       CHECK(0, "cannot read %s or %s", path, ref_path);
       continue;
     }
     double rms, worst;
-    compare_pk(&ours, &ref, &rms, &worst);
+    pk_table_compare(&ours, &ref, &rms, &worst);
     printf("%s: P(k) z = %d against CLASS pk_ref: rms %.4f %%, largest %.4f %% (issue: 0.05 %%, 0.15 %%)\n", label,
            iz == 1 ? 0 : 2, 100 * rms, 100 * worst);
     CHECK(rms <= 5e-4 && worst <= 1.5e-3, "%s z%d: rms %.4f %%, largest %.4f %%", label, iz, 100 * rms, 100 * worst);
@@ -227,7 +185,6 @@ static int index_of(const struct background *ba, const char *name) {
     if (strcmp(ba->type[s]->name, name) == 0) return s;
   return -1;
 }
-
 
 static double max_rel_diff(const double *a, const double *b, int l_lo, int l_hi) {
   double worst = 0;
