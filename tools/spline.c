@@ -180,3 +180,44 @@ int spline_eval1(const double *x, const double *y, const double *d2y, int n, dou
   VF_TRY(err, spline_eval_deriv(x, y, d2y, n, 1, xv, out, NULL, NULL, hint, err));
   return VF_OK;
 }
+
+/* How far the cubic of interval i leaves [min(y_i, y_i+1), max(y_i, y_i+1)]: its extrema are the
+ * roots in (0, 1) of dy/du = c + b u + a u^2 (u = (x - x_i) / h). */
+static double piece_excursion(double h, double y0, double y1, double m0, double m1) {
+  const double a = 0.5 * h * h * (m1 - m0), b = h * h * m0, c = y1 - y0 - h * h / 6.0 * (2.0 * m0 + m1);
+  const double lo = fmin(y0, y1), hi = fmax(y0, y1);
+  double roots[2], out = 0.0;
+  int nr = 0;
+  if (fabs(a) > 1e-14 * (fabs(b) + fabs(c))) {
+    double disc = b * b - 4.0 * a * c;
+    if (disc >= 0) {
+      double q = -0.5 * (b + copysign(sqrt(disc), b));
+      roots[nr++] = q / a;
+      if (q != 0) roots[nr++] = c / q;
+    }
+  } else if (b != 0) {
+    roots[nr++] = -c / b;
+  }
+  for (int r = 0; r < nr; r++) {
+    double u = roots[r];
+    if (!(u > 0 && u < 1)) continue;
+    double v = 1.0 - u, y = v * y0 + u * y1 + ((v * v * v - v) * m0 + (u * u * u - u) * m1) * h * h / 6.0;
+    out = fmax(out, fmax(y - hi, lo - y));
+  }
+  return out;
+}
+
+int spline_limit1(const double *x, const double *y, int n, double margin, double *d2y) {
+  int zeroed = 0;
+  for (int changed = 1; changed;) {
+    changed = 0;
+    for (int i = 0; i + 1 < n; i++) {
+      if (d2y[i] == 0 && d2y[i + 1] == 0) continue;
+      if (piece_excursion(x[i + 1] - x[i], y[i], y[i + 1], d2y[i], d2y[i + 1]) <= margin) continue;
+      zeroed += (d2y[i] != 0) + (d2y[i + 1] != 0);
+      d2y[i] = d2y[i + 1] = 0;
+      changed = 1;
+    }
+  }
+  return zeroed;
+}

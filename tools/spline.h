@@ -40,6 +40,15 @@ void spline_integral_nodes(const double *x, const double *y, const double *d2y, 
 /* The interval i with x[i] <= xv <= x[i+1] (i in 0..n-2), or an error if xv is out of range. */
 int spline_find(const double *x, int n, double xv, int *i, int *hint, vf_err *err);
 
+/* A limiter for the spline of one column (d2y from spline_init1): every piece that leaves the range
+ * of its two end values by more than margin is made linear, its two second derivatives set to 0,
+ * until no piece does. A cubic spline through data that jump within a short interval (a
+ * spectrum's oscillations sampled below their period by irregular nodes) can overshoot there by
+ * orders of magnitude; smooth, well-sampled data do not trigger it, and then d2y is unchanged.
+ * Still interpolates every node (continuous; C2 away from the pieces made linear). Returns the
+ * number of second derivatives set to 0. */
+int spline_limit1(const double *x, const double *y, int n, double margin, double *d2y);
+
 /* Single-column conveniences (m = 1). */
 int spline_init1(const double *x, const double *y, int n, enum spline_bc bc, double *d2y,
                  vf_err *err);

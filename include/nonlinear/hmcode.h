@@ -106,6 +106,9 @@ void hmcode_free(struct hmcode *hm);
 
 /* Quantities of one evaluation the stage may show or test (all at the z of the call). */
 struct hmcode_info {
+  int has_scale;     /* 0: sigma(R) < delta_c at every halo the method considers (M >= M_min): no
+                      * non-linear scale, P_nl = P_lin, and R_nl, n_eff and the fitted parameters
+                      * are NaN */
   double sigma8;     /* 2020: of the cold matter; 2016: of pk_lin (as the method is applied) */
   double sigma_v;    /* 1D displacement rms of pk_lin, Mpc */
   double delta_c, Delta_v;
@@ -136,8 +139,12 @@ void hmcode_two_halo_fraction(const struct hmcode *hm, const struct hmcode_info 
  * one-halo term unchanged, (1 - f_nu)^2 included; with feedback the halo masses compared with M_b
  * are then of the cold density. A halo model of the cold field alone would drop
  * that factor: its one-halo term is larger by 1/(1 - f_nu)^2 (0.9 % for one 0.06 eV neutrino), so
- * P_cb,nl here is CLASS's, not that. info may be NULL. Errors name the quantity that failed (no R
- * with sigma(R) = delta_c, a non-positive P, ...). */
+ * P_cb,nl here is CLASS's, not that. info may be NULL.
+ *
+ * Where sigma(R) < delta_c already at the smallest halo (M_min: no halo the method considers has
+ * collapsed, as for a light field's cut-off spectrum), there is no non-linear scale: the outputs are
+ * the linear spectra and info->has_scale = 0; the caller decides what to tell the user. Errors name
+ * the quantity that failed (a non-positive or non-finite P in or out, with k, z and the version). */
 int hmcode_pk_nl(const struct hmcode *hm, double z, int n_k, const double *k, const double *pk_lin,
                  const double *pk_cb_lin, double *pk_nl, double *pk_cb_nl, struct hmcode_info *info,
                  vf_err *err);

@@ -17,6 +17,13 @@ static double *row_of(const struct spectra *sp, double *table, int ia, int iz) {
   return table + ((size_t)ia * sp->n_z + iz) * sp->n_k;
 }
 
+/* The spline of ln P in ln k may leave the range of its two nodes by at most this (a factor 10 in P);
+ * beyond, the piece is linear (spline_limit1). A smooth, well-sampled spectrum stays far inside (ΛCDM:
+ * 3e-5); a field's oscillations beyond its Jeans scale are sampled below their period, and two
+ * nearby nodes there (the P(k) and CMB modes' lists merged) with a factor 5 between them made the
+ * cubic overshoot by e^34 between the next nodes (doc/nonlinear.md). */
+#define SPECTRA_LN_P_LIMIT 2.302585092994046
+
 /* Top-hat window in Fourier space, W(x) = 3 (sin x - x cos x) / x^3. */
 static double top_hat(double x) {
   if (x < 1e-2) return 1. - x * x / 10.;
@@ -86,6 +93,7 @@ static int fill_table(struct spectra *sp, const struct perturbations *pt, const 
       }
       double *d2 = row_of(sp, d2_table, ia, iz);
       VF_TRY(err, spline_init1(sp->ln_k, row, sp->n_k, SPLINE_NOT_A_KNOT, d2, err));
+      spline_limit1(sp->ln_k, row, sp->n_k, SPECTRA_LN_P_LIMIT, d2);
       VF_TRY(err, sigma_of_row(sp, row, d2, 8. / sp->h, &sigma8[ia * sp->n_z + iz], err));
     }
   return VF_OK;
@@ -203,6 +211,7 @@ static int sigma_of(const struct spectra *sp, int cb, double R, double z, int ia
   for (int ik = 0; ik < sp->n_k; ik++)
     VF_TRY_GOTO(err, ln_pk_of(sp, cb, sp->ln_k[ik], z, ia, &ln_pk[ik], err), status, done);
   VF_TRY_GOTO(err, spline_init1(sp->ln_k, ln_pk, sp->n_k, SPLINE_NOT_A_KNOT, d2, err), status, done);
+  spline_limit1(sp->ln_k, ln_pk, sp->n_k, SPECTRA_LN_P_LIMIT, d2);
   VF_TRY_GOTO(err, sigma_of_row(sp, ln_pk, d2, R, sigma, err), status, done);
 done:
   free(ln_pk);

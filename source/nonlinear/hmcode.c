@@ -46,6 +46,10 @@ int hmcode_feedback_from_name(const char *name, enum hmcode_feedback *model, vf_
           "owls_agn or owls_dblim", name);
 }
 
+static const char *version_name(enum hmcode_version v) {
+  return v == HMCODE_2016 ? "2016" : v == HMCODE_2020 ? "2020" : "2020_baryonic_feedback";
+}
+
 int hmcode_version_from_name(const char *name, enum hmcode_version *version, vf_err *err) {
   if (strcmp(name, "2016") == 0) *version = HMCODE_2016;
   else if (strcmp(name, "2020") == 0) *version = HMCODE_2020;
@@ -275,10 +279,12 @@ static int rnl_fn(double lnR, void *params, double *f, vf_err *err) {
   return VF_OK;
 }
 
+/* *has_scale = 0 (and no haloes) when sigma(R) < delta_c already at the smallest halo. */
 static int halos_init(const struct hmcode *hm, const struct hm_linear *cold, double a, double g,
                       double dc, double Dv, struct halos *hs, double *R_nl, double *n_eff,
-                      vf_err *err) {
+                      int *has_scale, vf_err *err) {
   *hs = (struct halos){0};
+  *has_scale = 0;
   double rho = HM_RHO_CRIT * hm->co.Omega_m;
   int m;
   double d = mass_step(hm, &m);
@@ -306,11 +312,11 @@ static int halos_init(const struct hmcode *hm, const struct hm_linear *cold, dou
   for (int j = 0; j < n + m; j++) hs->ln_R[j] = ln_lo + (j - m) * d;
   VF_TRY(err, hm_sigma_nodes(cold, hs->ln_R[0], (int)lround(d / cold->dlnk), n + m, hs->sigma,
                              hs->dlns2, err));
-  /* R_nl: sigma(R_nl) = delta_c (nu = 1), bracketed by the nodes */
+  /* R_nl: sigma(R_nl) = delta_c (nu = 1), bracketed by the nodes; none when even the smallest
+   * halo has nu > 1 (hmcode_info.has_scale) */
   int j = m;
-  VF_CHECK(err, hs->sigma[m] > dc,
-           "HMcode: sigma(R) < delta_c = %g already at the smallest halo (M = %g Msun/h): no "
-           "non-linear scale (z too high for the method?)", dc, hm->pr.M_min);
+  if (!(hs->sigma[m] > dc)) return VF_OK;
+  *has_scale = 1;
   while (j < n + m - 1 && hs->sigma[j + 1] > dc) j++;
   struct rnl_ctx rc = {cold, log(dc)};
   double lnRnl;
@@ -423,10 +429,17 @@ static int spectrum(const struct hmcode *hm, const struct epoch *ep, const struc
   }
   struct halos hs;
   double R_nl = 0, n_eff = 0;
-  int status = halos_init(hm, cold, ep->a, ep->g, dc, Dv, &hs, &R_nl, &n_eff, err);
-  if (status != VF_OK) {
-    halos_free(&hs);
-    VF_TRY(err, status);
+  int has_scale;
+  int status = halos_init(hm, cold, ep->a, ep->g, dc, Dv, &hs, &R_nl, &n_eff, &has_scale, err);
+  if (status != VF_OK || !has_scale) halos_free(&hs);
+  VF_TRY(err, status);
+  if (!has_scale) { /* no halo the method considers has collapsed: the linear P (hmcode.h) */
+    if (info)
+      *info = (struct hmcode_info){.has_scale = 0, .sigma8 = sigma8, .sigma_v = sv / h, .delta_c = dc,
+                                   .Delta_v = Dv, .R_nl = NAN, .n_eff = NAN, .k_star = NAN, .k_d = NAN,
+                                   .f_d = NAN, .n_d = NAN, .eta = NAN, .alpha = NAN};
+    for (int i = 0; i < n_k; i++) out[i] = hm_linear_p(lin, kh[i], NULL);
+    return VF_OK;
   }
 
   /* the fitted parameters (h/Mpc) */
@@ -450,7 +463,7 @@ static int spectrum(const struct hmcode *hm, const struct epoch *ep, const struc
     amp = (1.0 - f_nu) * (1.0 - f_nu);
   }
   if (info)
-    *info = (struct hmcode_info){.sigma8 = sigma8, .sigma_v = sv / h, .delta_c = dc, .Delta_v = Dv,
+    *info = (struct hmcode_info){.has_scale = 1, .sigma8 = sigma8, .sigma_v = sv / h, .delta_c = dc, .Delta_v = Dv,
                                  .R_nl = R_nl / h, .n_eff = n_eff, .k_star = ks * h, .k_d = kd * h,
                                  .f_d = fd, .n_d = nd, .eta = eta, .alpha = alpha};
 
@@ -551,6 +564,14 @@ int hmcode_pk_nl(const struct hmcode *hm, double z, int n_k, const double *k, co
                               work, NULL, err), status, done);
     for (int i = 0; i < n_k; i++) pk_cb_nl[i] /= h3;
   }
+  /* the fits can leave their range without failing on the way: what they give must be a spectrum */
+  for (int i = 0; i < n_k; i++)
+    if (!(isfinite(pk_nl[i]) && pk_nl[i] > 0) || (pk_cb_nl && !(isfinite(pk_cb_nl[i]) && pk_cb_nl[i] > 0)))
+      VF_FAIL_GOTO(err, status, done,
+                   "HMcode-%s: P_nl = %g (P_cb,nl = %g) at k = %g 1/Mpc, z = %g: the linear spectrum is outside "
+                   "what the method's fits can take (sigma_8 = %g, n_eff = %g at R_nl = %g Mpc)",
+                   version_name(hm->par.version), pk_nl[i], pk_cb_nl ? pk_cb_nl[i] : NAN, k[i], z,
+                   info ? info->sigma8 : NAN, info ? info->n_eff : NAN, info ? info->R_nl : NAN);
 done:
   hm_linear_free(&tot);
   hm_linear_free(&cb);
@@ -563,6 +584,10 @@ done:
 void hmcode_two_halo_fraction(const struct hmcode *hm, const struct hmcode_info *info, int n_k,
                               const double *k, double *T) {
   for (int i = 0; i < n_k; i++) {
+    if (!info->has_scale) { /* the linear P, all of it two-halo-like */
+      T[i] = 1.0;
+      continue;
+    }
     if (hm->par.version == HMCODE_2016) {
       double t = tanh(k[i] * info->sigma_v / sqrt(info->f_d));
       T[i] = 1.0 - info->f_d * t * t;

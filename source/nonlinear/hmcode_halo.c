@@ -9,6 +9,11 @@
 
 /* Beyond this kR the window's square is replaced by its average over an oscillation. */
 #define HM_X_AVG 60.0
+/* The spline of ln P between two input wavenumbers may leave their range by at most this (a factor
+ * 10 in P; beyond, linear: spline_limit1), as the spectra stage's. A light field's P beyond its Jeans
+ * scale oscillates below the modes' spacing; the cubic through two nearby nodes there put e^34 times
+ * the power between the next ones, sigma_8 = 13 instead of 0.81 (doc/hmcode.md). */
+#define HM_LN_P_LIMIT 2.302585092994046
 /* The smallest k of the integrals, h/Mpc: below, P k^3 is ~k^4 and negligible for every R used. */
 #define HM_K_MIN_INT 1e-6
 
@@ -38,6 +43,7 @@ int hm_linear_init(struct hm_linear *lin, int n, const double *k, const double *
     lin->ln_p[i] = log(p[i]);
   }
   VF_TRY(err, spline_init1(lin->ln_k, lin->ln_p, n, SPLINE_NOT_A_KNOT, lin->d2, err));
+  spline_limit1(lin->ln_k, lin->ln_p, n, HM_LN_P_LIMIT, lin->d2);
   lin->slope_lo = (lin->ln_p[1] - lin->ln_p[0]) / (lin->ln_k[1] - lin->ln_k[0]);
   lin->ln_pnw_end = ln_p_nowiggle(shape, k[n - 1]);
   lin->k_max_int = fmax(k_max_int, k[n - 1]);

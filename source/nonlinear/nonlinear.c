@@ -170,6 +170,12 @@ static double *row(const struct nonlinear *nl, double *table, int ia, int iz) {
   return table + ((size_t)ia * nl->n_z + iz) * nl->n_k;
 }
 
+static const char *method_name(const struct nonlinear *nl) {
+  if (nl->method == NL_HALOFIT) return "halofit";
+  return nl->hm.version == HMCODE_2016 ? "HMcode-2016" : nl->hm.version == HMCODE_2020 ? "HMcode-2020"
+                                                                                      : "HMcode-2020_baryonic_feedback";
+}
+
 /* The fields (species with an oscillation scale) whose spectrum the method is applied to. */
 static void field_note(struct nonlinear *nl, const struct background *ba) {
   char names[256] = "";
@@ -183,7 +189,7 @@ static void field_note(struct nonlinear *nl, const struct background *ba) {
            "the field, but it was calibrated on CDM simulations and knows nothing of the field's Jeans scale or "
            "cores; an approximation (naive non-linear modelling biases ultralight-axion fits, Gaughan et al. "
            "2026, arXiv:2605.12054)%s",
-           names, nl->method == NL_HALOFIT ? "halofit" : "HMcode",
+           names, method_name(nl),
            nl->n_angles > 1 ? "; per angle gamma_k: halo terms from the isotropic part, two-halo term from "
                               "P(k, gamma_k) (doc/nonlinear.md)" : "");
 }
@@ -220,14 +226,18 @@ static int dark_energy_w0_wa(const struct background *ba, double *w0, double *wa
   return VF_OK;
 }
 
-/* The method on one pair of linear rows (Mpc^3) at z; *ok = 0 when not computable there. two_halo
+/* The method on one pair of linear rows (Mpc^3) at z; *ok = 0 when not computable there, and then
+ * *no_scale = 1 when HMcode finds no halo collapsed (hmcode_info.has_scale; *sigma8 its sigma_8) rather
+ * than a non-linear scale beyond the modes. two_halo
  * (may be NULL): the fraction of P_lin the method's two-halo term carries, T(k) (doc/nonlinear.md):
  * halofit's quasi-linear term over P_lin; HMcode's P_2h / P_lin (hmcode_two_halo_fraction: each
  * version's damping, with the de-wiggled P taken as P_lin). */
 static int method_at(const struct nonlinear *nl, const struct background *ba, const struct hmcode *hm, double z,
                      double f_nu, const double *k, const double *pk, const double *pk_cb, double *pk_nl,
-                     double *pk_cb_nl, double *two_halo, int *ok, double *k_nl, vf_err *err) {
-  *ok = 0;
+                     double *pk_cb_nl, double *two_halo, int *ok, int *no_scale, double *sigma8, double *k_nl,
+                     vf_err *err) {
+  *ok = *no_scale = 0;
+  *sigma8 = NAN;
   const int n = nl->n_k;
   if (nl->method == NL_HALOFIT) {
     struct bg_point bg;
@@ -254,10 +264,12 @@ static int method_at(const struct nonlinear *nl, const struct background *ba, co
   struct hmcode_info info;
   VF_TRY(err, hmcode_pk_nl(hm, z, n, k, pk, pk_cb, pk_nl, pk_cb_nl, &info, err));
   if (two_halo) hmcode_two_halo_fraction(hm, &info, n, k, two_halo);
+  *sigma8 = info.sigma8;
+  *no_scale = !info.has_scale;
   /* CLASS's criterion: the correction exists where the non-linear scale lies inside the modes
    * (HMcode extrapolates P beyond them, but the lensing potential is then CLASS's) */
   *k_nl = 1. / info.R_nl;
-  *ok = *k_nl <= k[n - 1];
+  *ok = info.has_scale && *k_nl <= k[n - 1];
   return VF_OK;
 }
 
@@ -305,19 +317,39 @@ static int find_edge(struct nonlinear *nl, const struct background *ba, const st
   for (int step = 0; step < NL_EDGE_STEPS; step++) {
     double z = 0.5 * (z_ok + z_bad), k_nl;
     VF_TRY(err, linear_rows(nl, 0, -1, z, k, pk, err));
-    int ok = 0;
+    int ok = 0, no_scale;
+    double sigma8;
     vf_err scratch;
-    if (method_at(nl, ba, hm, z, f_nu, k, pk, NULL, pk_nl, NULL, NULL, &ok, &k_nl, &scratch) != VF_OK) ok = 0;
+    if (method_at(nl, ba, hm, z, f_nu, k, pk, NULL, pk_nl, NULL, NULL, &ok, &no_scale, &sigma8, &k_nl, &scratch) != VF_OK)
+      ok = 0;
     if (!ok) {
       z_bad = z;
       continue;
     }
     z_ok = z;
-    for (int ik = 0; ik < n; ik++) nl->ratio_edge[ik] = log(pk_nl[ik] / pk[ik]);
+    for (int ik = 0; ik < n; ik++) {
+      nl->ratio_edge[ik] = log(pk_nl[ik] / pk[ik]);
+      VF_CHECK(err, isfinite(nl->ratio_edge[ik]), "nonlinear: %s gives ln(P_nl/P_lin) = %g at k = %g 1/Mpc, z = %g",
+               method_name(nl), nl->ratio_edge[ik], k[ik], z);
+    }
     nl->n_edge = 1;
   }
   nl->x_edge = log1p(z_ok);
   return VF_OK;
+}
+
+/* The note (nl->note, after the field's) when the correction ends because no halo has collapsed
+ * (HMcode: sigma(R) < delta_c at every halo mass it considers), even at the user's redshifts:
+ * P_nl = P_lin from z_end on, as CLASS above the z where its method finds no non-linear scale. */
+static void no_scale_note(struct nonlinear *nl, double z_end, double z_first, double sigma8) {
+  size_t len = strlen(nl->note);
+  char from[64] = "at any redshift";
+  if (z_end > 0) snprintf(from, sizeof from, "from z = %.3g on", z_end);
+  snprintf(nl->note + len, sizeof nl->note - len,
+           "%snon_linear = hmcode: %s finds no non-linear scale %s (sigma(R) < delta_c at every halo mass it "
+           "considers, M >= %g Msun/h; sigma_8 = %.3g at z = %.3g): the model has no collapsed haloes where "
+           "HMcode's fits are calibrated, so P_nl = P_lin there (doc/nonlinear.md)",
+           len ? "; " : "", method_name(nl), from, hmcode_default_precision().M_min, sigma8, z_first);
 }
 
 /* One thread's rows. */
@@ -325,10 +357,11 @@ struct nl_work {
   double *pk, *pk_cb, *pk_nl, *pk_cb_nl, *two_halo;
 };
 
-/* The method at sample iz and the angles' rows there; *ok_all = 0 where it is not computable. */
+/* The method at sample iz and the angles' rows there; *ok_all = 0 where it is not computable, and
+ * *no_scale = 1 when that is because no halo has collapsed (then P_nl = P_lin even at the user's z). */
 static int sample_at(struct nonlinear *nl, const struct background *ba, const struct hmcode *hm, double z_user,
-                     double f_nu, const double *k, struct nl_work *w, int iz, int *ok_all, double *k_nl_out,
-                     vf_err *err) {
+                     double f_nu, const double *k, struct nl_work *w, int iz, int *ok_all, int *no_scale,
+                     double *sigma8, double *k_nl_out, vf_err *err) {
   const struct spectra *sp = nl->sp;
   const int n = nl->n_k, n_rows = nl->ia_lensing + 1;
   double *pk = w->pk, *pk_cb = w->pk_cb, *pk_nl = w->pk_nl, *pk_cb_nl = w->pk_cb_nl, *two_halo = w->two_halo;
@@ -342,14 +375,15 @@ static int sample_at(struct nonlinear *nl, const struct background *ba, const st
   double k_nl = NAN;
   vf_err scratch;
   int st = method_at(nl, ba, hm, z, f_nu, k, pk, nl->has_cb ? pk_cb : NULL, pk_nl, pk_cb_nl, two_halo, &ok,
-                     &k_nl, user_z ? err : &scratch);
+                     no_scale, sigma8, &k_nl, user_z ? err : &scratch);
   if (st != VF_OK && user_z) {
     vf_err_push(err, __FILE__, __LINE__, __func__);
     return VF_ERR;
   }
-  if (!ok && user_z)
+  if (st != VF_OK) *no_scale = 0;
+  if (!ok && user_z && !*no_scale)
     VF_FAIL(err, "nonlinear: %s finds no non-linear scale at z = %g with the modes up to k = %g 1/Mpc: raise "
-                 "nonlinear_min_k_max or P_k_max_1/Mpc", nl->method == NL_HALOFIT ? "halofit" : "HMcode", z, k[n - 1]);
+                 "nonlinear_min_k_max or P_k_max_1/Mpc", method_name(nl), z, k[n - 1]);
   *ok_all = st == VF_OK && ok;
   /* the angles' rows: P_nl(k, gamma) = P_nl[P_iso] + T (P(k, gamma) - P_iso) (one angle: P_nl itself),
    * and with several angles the isotropic part's own row (ia_lensing) */
@@ -360,14 +394,18 @@ static int sample_at(struct nonlinear *nl, const struct background *ba, const st
       for (int ik = 0; ik < n; ik++) {
         if (ia == nl->ia_lensing) {
           r[ik] = log(iso_nl[ik] / iso[ik]);
+          VF_CHECK(err, isfinite(r[ik]), "nonlinear: %s gives ln(P_nl/P_lin) = %g at k = %g 1/Mpc, z = %g",
+                   method_name(nl), r[ik], k[ik], z);
           continue;
         }
         double p = exp((cb ? sp->ln_pk_cb : sp->ln_pk)[((size_t)ia * nl->n_z + iz) * n + ik]);
         double p_nl = iso_nl[ik] + two_halo[ik] * (p - iso[ik]);
-        if (!(p_nl > 0))
+        if (!(p_nl > 0 && isfinite(p_nl)))
           VF_FAIL(err, "nonlinear: P_nl(gamma_k = %g) = %g at k = %g 1/Mpc, z = %g: the "
                        "anisotropic two-halo term exceeds the isotropic P_nl", nl->gamma_k[ia], p_nl, k[ik], z);
         r[ik] = log(p_nl / p);
+        VF_CHECK(err, isfinite(r[ik]), "nonlinear: %s gives ln(P_nl/P_lin) = %g at k = %g 1/Mpc, z = %g, gamma_k = %g",
+                 method_name(nl), r[ik], k[ik], z, nl->gamma_k[ia]);
       }
       VF_TRY(err, spline_init1(nl->ln_k, r, n, SPLINE_NOT_A_KNOT, row(nl, cb ? nl->d2_ratio_cb : nl->d2_ratio, ia, iz), err));
     }
@@ -431,10 +469,11 @@ static int compute(struct nonlinear *nl, const struct background *ba, const stru
   nl->n_computed = nl->n_z;
   /* the samples in parallel (each independent; those above the first failure are not used), then
    * the first failure, in z order */
-  int *state = NULL;
-  double *k_nl_z = NULL;
+  int *state = NULL; /* 0 computed, 1 not computable (3: no halo collapsed), 2 an error */
+  double *k_nl_z = NULL, *sigma8_z;
   VF_ALLOC(err, state, nl->n_z);
-  VF_ALLOC(err, k_nl_z, nl->n_z);
+  VF_ALLOC(err, k_nl_z, 2 * (size_t)nl->n_z);
+  sigma8_z = k_nl_z + nl->n_z;
   vf_err first;
   int first_iz = nl->n_z;
 #pragma omp parallel
@@ -445,10 +484,11 @@ static int compute(struct nonlinear *nl, const struct background *ba, const stru
 #pragma omp for schedule(dynamic, 1)
     for (int iz = 0; iz < nl->n_z; iz++) {
       vf_err local;
-      int ok_all = 0;
-      int st = have ? sample_at(nl, ba, &hm, z_user, f_nu, k, &w, iz, &ok_all, &k_nl_z[iz], &local)
+      int ok_all = 0, no_scale = 0;
+      int st = have ? sample_at(nl, ba, &hm, z_user, f_nu, k, &w, iz, &ok_all, &no_scale, &sigma8_z[iz], &k_nl_z[iz],
+                                &local)
                     : vf_err_set(&local, __FILE__, __LINE__, __func__, "nonlinear: out of memory");
-      state[iz] = st != VF_OK ? 2 : ok_all ? 0 : 1;
+      state[iz] = st != VF_OK ? 2 : ok_all ? 0 : no_scale ? 3 : 1;
       if (st != VF_OK) {
 #pragma omp critical(nonlinear_error)
         if (iz < first_iz) {
@@ -471,12 +511,14 @@ static int compute(struct nonlinear *nl, const struct background *ba, const stru
       status = VF_ERR;
       break;
     }
-    if (state[iz] == 1) {
+    if (state[iz] == 1 || state[iz] == 3) {
       nl->n_computed = iz;
       if (iz > 0) status = find_edge(nl, ba, &hm, f_nu, k, pk, pk_nl, expm1(nl->ln_1pz[iz - 1]), expm1(nl->ln_1pz[iz]), err);
+      const double z_end = nl->n_edge ? expm1(nl->x_edge) : expm1(nl->ln_1pz[iz]);
+      if (state[iz] == 3) no_scale_note(nl, z_end, expm1(nl->ln_1pz[iz]), sigma8_z[iz]);
       if (nl->verbose >= 1)
-        printf("nonlinear: no correction from z = %g on (the non-linear scale is beyond the modes): the lensing "
-               "potential is linear there\n", nl->n_edge ? expm1(nl->x_edge) : expm1(nl->ln_1pz[iz]));
+        printf("nonlinear: no correction from z = %g on (%s): P_nl = P_lin there\n", z_end,
+               state[iz] == 3 ? "no halo has collapsed" : "the non-linear scale is beyond the modes");
       break;
     }
     for (int ia = 0; ia < nl->n_angles; ia++) nl->k_nl[ia * nl->n_z + iz] = k_nl_z[iz];
@@ -484,9 +526,9 @@ static int compute(struct nonlinear *nl, const struct background *ba, const stru
   free(state);
   free(k_nl_z);
   if (status != VF_OK) goto done;
-  if (nl->verbose >= 1)
+  if (nl->verbose >= 1 && nl->n_computed > 0)
     printf("nonlinear: %s at %d of %d sample redshifts, k_nl(z = 0) = %g 1/Mpc\n",
-           nl->method == NL_HALOFIT ? "halofit" : "HMcode", nl->n_computed, nl->n_z, nl->k_nl[0]);
+           method_name(nl), nl->n_computed, nl->n_z, nl->k_nl[0]);
 done:
   free(k);
   free(pk);
