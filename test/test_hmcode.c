@@ -424,12 +424,74 @@ static void test_errors(void) {
   hmcode_free(&hm);
 }
 
+/* The vector field as all the dark matter at 1e-24 eV (vfdm.ini's model): HMcode's input of a C_l
+ * run (the P(k) and CMB modes merged, test/data/hmcode/vfdm_m24_cl_modes_z0_pk.dat, its header says
+ * how it was made). Its P beyond the Jeans scale oscillates below the modes' spacing, and two nodes
+ * 1e-3 apart in ln k with a factor 5 between them made the spline of ln P put e^34 times the power
+ * between the next ones: sigma_8 = 12.9 and P_nl = NaN (HMcode's sigma(R) > delta_c then). Limited
+ * (spline_limit1), sigma_8 is the mPk-only run's (the spectra stage's, on its 140 modes: 0.814757)
+ * and a direct sum on the nodes' ln P, linear between them (0.81474), and for 2020 the field has no
+ * collapsed halo at z = 0 (sigma < delta_c at M = 100 Msun/h): the linear P comes back. 2016's
+ * delta_c fit is lower (1.58 against 1.68) and finds a scale: its P_nl stays a finite spectrum. */
+static void test_light_field(void) {
+  static double k[MAXN], pl[MAXN], pnl[MAXN];
+  int n = read_pk(DATA "vfdm_m24_cl_modes_z0_pk.dat", k, pl);
+  CHECK(n == 429, "read %d wavenumbers", n);
+  struct hmcode_cosmo co = {.h = H, .Omega_b = 0.02237 / (H * H), .Omega_cdm = 0.264470, .w0 = -1, .wa = 0,
+                            .n_s = 0.9649, .T_cmb = 2.7255};
+  co.Omega_m = co.Omega_b + co.Omega_cdm;
+  co.Omega_de = 1 - co.Omega_m;
+  /* sigma_8 directly: Simpson on ln k, ln P linear between the nodes, to the last node */
+  double R = 8.0 / H, s2 = 0;
+  const int m = 200000;
+  int j = 0;
+  for (int i = 0; i <= m; i++) {
+    double x = log(k[0]) + (log(k[n - 1]) - log(k[0])) * i / m, kk = exp(x);
+    while (j < n - 2 && log(k[j + 1]) < x) j++;
+    double u = (x - log(k[j])) / (log(k[j + 1]) - log(k[j])), p = exp((1 - u) * log(pl[j]) + u * log(pl[j + 1]));
+    double y = kk * R, W = y < 1e-3 ? 1 - y * y / 10 : 3 * (sin(y) - y * cos(y)) / (y * y * y);
+    s2 += (i == 0 || i == m ? 1 : i % 2 ? 4 : 2) * kk * kk * kk * p * W * W / (2 * VF_PI * VF_PI);
+  }
+  double sigma8_direct = sqrt(s2 * (log(k[n - 1]) - log(k[0])) / m / 3);
+  for (int v = 0; v < 3; v++) {
+    struct hmcode_params par = {.version = v, .eta_0 = 0.603, .c_min = 3.13, .log10_T_heat = 7.8};
+    struct hmcode hm;
+    struct hmcode_info info;
+    vf_err err;
+    CHECK(hmcode_init(&co, &par, NULL, &hm, &err) == VF_OK, "init: %s", err.msg);
+    CHECK(hmcode_pk_nl(&hm, 0.0, n, k, pl, NULL, pnl, NULL, &info, &err) == VF_OK, "%s: %s", names[v], err.msg);
+    printf("%s, 1e-24 eV field, C_l run's modes: sigma_8 = %.6f (direct %.6f, the mPk run's 0.814757), has_scale %d\n",
+           names[v], info.sigma8, sigma8_direct, info.has_scale);
+    CHECK_REL(info.sigma8, 0.814757, 2e-5, "sigma_8 against the mPk-only run's");
+    CHECK_REL(info.sigma8, sigma8_direct, 1e-4, "sigma_8 against the direct sum");
+    double worst = 0;
+    if (v == HMCODE_2016) { /* its delta_c fit (1.58 here) is below sigma at the smallest halo */
+      for (int i = 0; i < n; i++) worst = fmax(worst, pnl[i] / pl[i]);
+      printf("  hmcode2016: R_nl = %.3g Mpc, max P_nl/P_lin = %.3g (the one-halo term on a cut-off spectrum)\n",
+             info.R_nl, worst);
+      CHECK(info.has_scale == 1 && isfinite(worst), "hmcode2016: has_scale %d, max P_nl/P_lin %g", info.has_scale,
+            worst);
+      hmcode_free(&hm);
+      continue;
+    }
+    CHECK(info.has_scale == 0 && isnan(info.R_nl), "%s: a non-linear scale (R_nl = %g Mpc) for a field with no collapsed halo",
+          names[v], info.R_nl);
+    for (int i = 0; i < n; i++) worst = fmax(worst, fabs(pnl[i] / pl[i] - 1));
+    CHECK(worst < 1e-12, "%s without a non-linear scale: |P_nl/P_lin - 1| = %g", names[v], worst);
+    double kk[2] = {1e-3, 10}, T[2];
+    hmcode_two_halo_fraction(&hm, &info, 2, kk, T);
+    CHECK(T[0] == 1 && T[1] == 1, "two-halo fraction without a scale: %g, %g", T[0], T[1]);
+    hmcode_free(&hm);
+  }
+}
+
 int main(void) {
   test_sici();
   test_errors();
   test_nfw();
   test_mass_function();
   test_limits();
+  test_light_field();
   struct hmcode_cosmo lc = lcdm(0);
   run_method(NULL, lc, HMCODE_2016, 0, 0.05, 0.15);
   run_method(NULL, lc, HMCODE_2020, 0, 0.05, 0.15);

@@ -135,10 +135,53 @@ static void test_hint_and_errors(void) {
   CHECK(spline_init1(xg, yb, 1, SPLINE_NATURAL, d2b, &err) == VF_ERR, "n = 1 refused");
 }
 
+/* The limiter (spline_limit1): smooth data leave d2y as it is; a jump between two nearby nodes
+ * of an irregular grid (as a light field's P(k) beyond its Jeans scale, on the P(k) and CMB modes
+ * merged) makes the cubic overshoot the next pieces by far more than the margin, and limited every
+ * piece stays inside its nodes' range + margin and the nodes are still interpolated. */
+static double worst_excursion(const double *x, const double *y, const double *d2y, int n) {
+  double worst = 0, v;
+  vf_err err;
+  for (int i = 0; i + 1 < n; i++)
+    for (int t = 1; t < 200; t++) {
+      spline_eval1(x, y, d2y, n, x[i] + (x[i + 1] - x[i]) * t / 200., &v, NULL, &err);
+      worst = fmax(worst, fmax(v - fmax(y[i], y[i + 1]), fmin(y[i], y[i + 1]) - v));
+    }
+  return worst;
+}
+
+static void test_limit(void) {
+  enum { N = 12 };
+  double x[N], y[N], d2y[N], d2_ref[N];
+  vf_err err;
+  for (int i = 0; i < N; i++) x[i] = 0.3 * i, y[i] = sin(x[i]) - 0.2 * x[i] * x[i];
+  CHECK(spline_init1(x, y, N, SPLINE_NOT_A_KNOT, d2y, &err) == VF_OK, "init: %s", err.msg);
+  memcpy(d2_ref, d2y, sizeof d2y);
+  CHECK(spline_limit1(x, y, N, 0.01, d2y) == 0 && memcmp(d2y, d2_ref, sizeof d2y) == 0,
+        "smooth data: the limiter changed the spline");
+  /* ln P falling with a pair of nodes 1e-3 apart that differ by ln 5 */
+  for (int i = 0; i < N; i++) x[i] = 0.15 * i, y[i] = -3.0 * x[i];
+  x[6] = x[5] + 1e-3;
+  y[6] = y[5] - log(5.0);
+  CHECK(spline_init1(x, y, N, SPLINE_NOT_A_KNOT, d2y, &err) == VF_OK, "init: %s", err.msg);
+  double before = worst_excursion(x, y, d2y, N);
+  int zeroed = spline_limit1(x, y, N, log(10.0), d2y);
+  double after = worst_excursion(x, y, d2y, N), node_err = 0, v;
+  for (int i = 0; i < N; i++) {
+    spline_eval1(x, y, d2y, N, x[i], &v, NULL, &err);
+    node_err = fmax(node_err, fabs(v - y[i]));
+  }
+  printf("limiter: excursion %.3g before, %.3g after (%d second derivatives zeroed)\n", before, after, zeroed);
+  CHECK(before > 10, "the case should overshoot the unlimited spline (%g)", before);
+  CHECK(zeroed > 0 && after <= log(10.0) * (1 + 1e-12), "limited excursion %g > ln 10", after);
+  CHECK(node_err < 1e-12, "limited spline misses a node by %g", node_err);
+}
+
 int main(void) {
   test_not_a_knot_cubic();
   test_natural_exact();
   test_convergence();
   test_hint_and_errors();
+  test_limit();
   TEST_END();
 }
