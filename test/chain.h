@@ -4,6 +4,7 @@
 #ifndef VF_TEST_CHAIN_H
 #define VF_TEST_CHAIN_H
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -67,6 +68,35 @@ static inline int chain_run_ref(const char *extra, struct cosmology *c) {
   char text[8192];
   snprintf(text, sizeof text, "%s%s", CHAIN_COSMOLOGY, extra);
   return chain_run(text, c);
+}
+
+/* The first k_output history at angle index `angle` (NULL if none), a column's index in it (-1 if absent) */
+static inline const struct pt_history *chain_history(const struct cosmology *r, int angle) {
+  for (int i = 0; i < r->pt.n_history; i++)
+    if (r->pt.history[i].index_angle == angle) return &r->pt.history[i];
+  return NULL;
+}
+
+static inline int history_column(const struct pt_history *h, const char *name) {
+  for (int c = 0; h != NULL && c < h->n_col; c++)
+    if (strcmp(h->col_name[c], name) == 0) return c;
+  return -1;
+}
+
+/* Column `name` of history h at scale factor a, linear in ln a between rows; with over_a, name/a is
+ * interpolated and multiplied back (for a mode that grows as a). NAN where h, the column or a is absent. */
+static inline double history_at(const struct pt_history *h, const char *name, double a, int over_a) {
+  int ca = history_column(h, "a"), cx = history_column(h, name);
+  if (ca < 0 || cx < 0) return NAN;
+  for (int j = 0; j + 1 < h->n_rows; j++) {
+    const double *r0 = h->row + (size_t)j * h->n_col, *r1 = r0 + h->n_col;
+    if (r0[ca] <= a && a <= r1[ca]) {
+      double u = log(a / r0[ca]) / log(r1[ca] / r0[ca]);
+      if (over_a) return a * ((1 - u) * r0[cx] / r0[ca] + u * r1[cx] / r1[ca]);
+      return (1 - u) * r0[cx] + u * r1[cx];
+    }
+  }
+  return NAN;
 }
 
 #endif

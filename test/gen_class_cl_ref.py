@@ -4,22 +4,15 @@ with cl_ref.pre (`./class <name>.ini cl_ref.pre` in CLASS's directory, the ini's
 where you want the files): l(l+1)C_l/2pi to 8 significant digits, unlensed l TT EE TE phiphi,
 lensed l TT EE TE BB, 2 <= l <= 2500, as test/test_fld.c and test/test_curvature.c read them.
 usage: test/gen_class_cl_ref.py <CLASS output prefix, e.g. out/fld_ppf_cl_ref_00_> <name> [cpu minutes]"""
-import re
+import os
 import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from classfile import read_columns as read  # noqa: E402
+
 L_TOP = 2500
-
-
-def read(path):
-    names = None
-    with open(path) as f:
-        for line in f:
-            if line.startswith("#") and re.search(r"\b1:", line):
-                names = [n.strip() for n in re.split(r"\s*\b\d+:", line[1:])[1:]]
-    data = np.loadtxt(path, ndmin=2)
-    return {n: data[:, i] for i, n in enumerate(names)}
 
 
 def main():

@@ -11,20 +11,13 @@ cancels in the ratio where it does not depend on the curvature). Written as curv
 l(l+1)C_l/2pi rounded to 8 significant digits, unlensed l TT EE TE phiphi, lensed l TT EE TE BB,
 2 <= l <= 2500.
 usage: test/gen_curv_cl_ref.py <shared reference dir> <CLASS output dir>"""
-import re
+import os
 import sys
 
 import numpy as np
 
-
-def read(path):
-    names = None
-    with open(path) as f:
-        for line in f:
-            if line.startswith("#") and re.search(r"\b1:", line):
-                names = [n.strip() for n in re.split(r"\s*\b\d+:", line[1:])[1:]]
-    data = np.loadtxt(path, ndmin=2)
-    return {n: data[:, i] for i, n in enumerate(names)}
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from classfile import read_columns as read  # noqa: E402
 
 
 def main():

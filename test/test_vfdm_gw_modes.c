@@ -45,26 +45,11 @@ static int run(const char *mass, const char *Omega_vf, const char *gammas, const
 
 /* column `name` of the k_output mode at angle `angle`, at a (interpolated in ln a), and the first row's tau */
 static double column_at(const struct cosmology *r, int angle, const char *name, double a, double *tau_start) {
-  for (int i = 0; i < r->pt.n_history; i++) {
-    const struct pt_history *h = &r->pt.history[i];
-    if (h->index_angle != angle) continue;
-    int ca = -1, cx = -1, ct = -1;
-    for (int c = 0; c < h->n_col; c++) {
-      if (strcmp(h->col_name[c], "a") == 0) ca = c;
-      if (strcmp(h->col_name[c], "tau [Mpc]") == 0) ct = c;
-      if (strcmp(h->col_name[c], name) == 0) cx = c;
-    }
-    if (ca < 0 || cx < 0 || ct < 0 || h->n_rows < 2) return NAN;
-    if (tau_start) *tau_start = h->row[ct];
-    for (int j = 0; j + 1 < h->n_rows; j++) {
-      const double *r0 = h->row + (size_t)j * h->n_col, *r1 = r0 + h->n_col;
-      if (r0[ca] <= a && a <= r1[ca]) {
-        double u = log(a / r0[ca]) / log(r1[ca] / r0[ca]);
-        return (1 - u) * r0[cx] + u * r1[cx];
-      }
-    }
-  }
-  return NAN;
+  const struct pt_history *h = chain_history(r, angle);
+  int ct = history_column(h, "tau [Mpc]");
+  if (ct < 0 || h->n_rows < 2) return NAN;
+  if (tau_start) *tau_start = h->row[ct];
+  return history_at(h, name, a, 0);
 }
 
 static int vf_index(const struct cosmology *r) {

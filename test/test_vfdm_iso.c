@@ -43,26 +43,9 @@ static int run(const char *extra, struct cosmology *r, int expect_ok, vf_err *er
   return status == VF_OK;
 }
 
-/* column c of the k_output mode's history at gamma index 0, at a: c / a interpolated in ln a (the mode grows as a) */
+/* column `name` of the k_output mode's history at gamma index 0, at a: name / a interpolated in ln a (the mode grows as a) */
 static double column_at(const struct cosmology *r, const char *name, double a) {
-  for (int i = 0; i < r->pt.n_history; i++) {
-    const struct pt_history *h = &r->pt.history[i];
-    if (h->index_angle != 0) continue;
-    int ca = -1, cl = -1;
-    for (int c = 0; c < h->n_col; c++) {
-      if (strcmp(h->col_name[c], "a") == 0) ca = c;
-      if (strcmp(h->col_name[c], name) == 0) cl = c;
-    }
-    if (ca < 0 || cl < 0) return NAN;
-    for (int j = 0; j + 1 < h->n_rows; j++) {
-      const double *r0 = h->row + (size_t)j * h->n_col, *r1 = r0 + h->n_col;
-      if (r0[ca] <= a && a <= r1[ca]) {
-        double u = log(a / r0[ca]) / log(r1[ca] / r0[ca]);
-        return a * ((1 - u) * r0[cl] / r0[ca] + u * r1[cl] / r1[ca]);
-      }
-    }
-  }
-  return NAN;
+  return history_at(chain_history(r, 0), name, a, 1);
 }
 
 /* 1 */

@@ -227,26 +227,9 @@ static void spectra_against_class_vfdm(void) {
   chain_free(&base);
 }
 
-/* delta_L1 of the mode k = 0.06736/Mpc, gamma_k = 0, at a (a history row, interpolated in ln a); NAN if absent */
+/* delta_L1 of the k_output mode, gamma_k = 0, at a (interpolated in ln a); NAN if absent */
 static double delta_L1_at(const struct cosmology *r, double a) {
-  for (int i = 0; i < r->pt.n_history; i++) {
-    const struct pt_history *h = &r->pt.history[i];
-    if (h->index_angle != 0) continue;
-    int ca = -1, cl = -1;
-    for (int c = 0; c < h->n_col; c++) {
-      if (strcmp(h->col_name[c], "a") == 0) ca = c;
-      if (strcmp(h->col_name[c], "delta1L_vf") == 0) cl = c;
-    }
-    if (ca < 0 || cl < 0) return NAN;
-    for (int j = 0; j + 1 < h->n_rows; j++) {
-      const double *r0 = h->row + (size_t)j * h->n_col, *r1 = r0 + h->n_col;
-      if (r0[ca] <= a && a <= r1[ca]) {
-        double u = log(a / r0[ca]) / log(r1[ca] / r0[ca]);
-        return (1 - u) * r0[cl] + u * r1[cl];
-      }
-    }
-  }
-  return NAN;
+  return history_at(chain_history(r, 0), "delta1L_vf", a, 0);
 }
 
 /* The derivation of item 3: outside the horizon delta_L1 gains (f_b/4) ln(a/a_start) over its attractor, so

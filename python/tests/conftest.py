@@ -10,22 +10,14 @@ sys.path.insert(0, os.path.join(ROOT, "python"))
 CLASS_BIN = os.path.abspath(os.path.join(ROOT, os.environ.get("CLASS_BIN", "class")))
 
 import classy  # noqa: E402  (the module built in place by `make python`)
+from classfile import read_columns  # noqa: E402
 
 
 def read_class_file(path):
-    """A CLASS output file read independently of classy: {column name: numpy array}."""
-    import re
-
-    import numpy as np
-
-    names = None
-    with open(path) as f:
-        for line in f:
-            if line.startswith("#") and re.search(r"\b1:", line):
-                names = [n.strip() for n in re.split(r"\s*\b\d+:", line[1:])[1:]]
-    data = np.loadtxt(path, ndmin=2)
-    assert names is not None and data.shape[1] == len(names), path
-    return {n: data[:, i] for i, n in enumerate(names)}
+    """A CLASS output file read independently of classy (python/classfile.py): {column name: array}."""
+    table = read_columns(path)
+    assert all(len(c) == len(next(iter(table.values()))) for c in table.values()), path
+    return table
 
 
 def run_class(ini_text, tmp_path, name="run.ini"):
