@@ -28,6 +28,14 @@ def run_class(ini_text, tmp_path, name="run.ini"):
     return p.returncode, p.stdout, p.stderr, str(path)
 
 
+def run_class_params(params, tmp_path):
+    """./class on the parameters {key: value} with root tmp_path/run_; asserts it succeeds and returns that root."""
+    root = "%s/run_" % tmp_path
+    status, _, err, _ = run_class("".join("%s = %s\n" % kv for kv in params.items()) + "root = %s\n" % root, tmp_path)
+    assert status == 0, err
+    return root
+
+
 @pytest.fixture(scope="session")
 def class_bin():
     if not os.access(CLASS_BIN, os.X_OK):

@@ -4,7 +4,7 @@ l(l+1)C_l/2pi) against ./class's cl.dat and cl_lensed.dat for the same input, an
 import numpy as np
 import pytest
 
-from conftest import read_class_file, run_class
+from conftest import read_class_file, run_class_params
 
 from classy import Class, CosmoSevereError
 
@@ -24,11 +24,9 @@ def cosmo():
 
 
 def test_against_the_command_line(cosmo, class_bin, tmp_path):
-    text = "".join("%s = %s\n" % kv for kv in {**LCDM, **CL}.items()) + "root = %s/run_\n" % tmp_path
-    status, _, err, _ = run_class(text, tmp_path)
-    assert status == 0, err
+    root = run_class_params({**LCDM, **CL}, tmp_path)
     for name, got in (("cl.dat", cosmo.raw_cl()), ("cl_lensed.dat", cosmo.lensed_cl())):
-        f = read_class_file(str(tmp_path / ("run_" + name)))
+        f = read_class_file(root + name)
         ell = f["l"].astype(int)
         assert np.array_equal(got["ell"], np.arange(ell[-1] + 1))
         for key, col in (("tt", "TT"), ("ee", "EE"), ("te", "TE"), ("bb", "BB"), ("pp", "phiphi"), ("tp", "TPhi")):
@@ -93,10 +91,8 @@ def test_cl_anisotropy(class_bin, tmp_path):
     assert np.allclose(an["tt"][(0, 0)][2:], (sign * np.sqrt(2 * ell + 1) * iso["tt"])[2:], rtol=1e-12, atol=0)
     assert np.all(an["pp"][(2, 2)][199:] == 0) and an["pp"][(2, 2)][198] != 0
     assert len(c.cl_anisotropy(100)["tt"][(2, 0)]) == 101
-    text = "".join("%s = %s\n" % kv for kv in {**LCDM, **vf}.items()) + "root = %s/run_\n" % tmp_path
-    status, _, err, _ = run_class(text, tmp_path)
-    assert status == 0, err
-    f = np.loadtxt(str(tmp_path / "run_cl_anisotropy.dat"))
+    root = run_class_params({**LCDM, **vf}, tmp_path)
+    f = np.loadtxt(root + "cl_anisotropy.dat")
     assert np.array_equal(f[:, 0], ell[2:])
     col = 1
     for pair in ("tt", "pp", "tp", "pt"):

@@ -4,7 +4,7 @@ direction average of sin^4 gamma_k), and a run without gw says so."""
 import numpy as np
 import pytest
 
-from conftest import read_class_file, run_class
+from conftest import read_class_file, run_class_params
 
 from classy import Class, CosmoSevereError
 
@@ -13,10 +13,8 @@ VF = {"h": 0.6736, "omega_b": 0.02237, "Omega_cdm": 0.25447, "Omega_vf": 0.01, "
 
 
 def test_classy_against_the_file(class_bin, tmp_path):
-    text = "".join("%s = %s\n" % kv for kv in VF.items()) + "root = %s/run_\n" % tmp_path
-    status, _, err, _ = run_class(text, tmp_path)
-    assert status == 0, err
-    f = read_class_file(str(tmp_path / "run_gw.dat"))
+    root = run_class_params(VF, tmp_path)
+    f = read_class_file(root + "gw.dat")
     c = Class()
     c.set(VF)
     c.compute()

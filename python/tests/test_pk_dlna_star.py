@@ -2,7 +2,7 @@
 numbers as ./class's pk_dlna_star.dat, and P the same as pk()."""
 import numpy as np
 
-from conftest import read_class_file, run_class
+from conftest import read_class_file, run_class_params
 
 from classy import Class
 
@@ -11,10 +11,8 @@ VF = {"h": 0.6736, "omega_b": 0.02237, "Omega_cdm": 1e-6, "Omega_vf": 0.26447, "
 
 
 def test_classy_against_the_file(class_bin, tmp_path):
-    text = "".join("%s = %s\n" % kv for kv in VF.items()) + "root = %s/run_\n" % tmp_path
-    status, _, err, _ = run_class(text, tmp_path)
-    assert status == 0, err
-    f = read_class_file(str(tmp_path / "run_pk_dlna_star.dat"))
+    root = run_class_params(VF, tmp_path)
+    f = read_class_file(root + "pk_dlna_star.dat")
     c = Class()
     c.set(VF)
     c.compute()

@@ -3,7 +3,7 @@ quadrature of our own: int sigma_A dtau = int sigma_A / (aH) d ln a over the bac
 (uniform in ln a), by Simpson's rule, from z_rec to today; a_20 = -sqrt(4 pi / 5) times it."""
 import numpy as np
 
-from conftest import read_class_file, run_class
+from conftest import read_class_file, run_class_params
 
 VF = {"h": 0.6736, "omega_b": 0.02237, "Omega_cdm": 1e-6, "Omega_vf": 0.26447, "m_vf": 1e-24,
       "write background": "yes", "write parameters": "yes"}
@@ -23,11 +23,9 @@ def lagrange4(x, xs, ys):
 
 
 def test_against_the_background_file(class_bin, tmp_path):
-    text = "".join("%s = %s\n" % kv for kv in VF.items()) + "root = %s/run_\n" % tmp_path
-    status, _, err, _ = run_class(text, tmp_path)
-    assert status == 0, err
-    d = derived(str(tmp_path / "run_parameters.ini"))
-    bg = read_class_file(str(tmp_path / "run_background.dat"))
+    root = run_class_params(VF, tmp_path)
+    d = derived(root + "parameters.ini")
+    bg = read_class_file(root + "background.dat")
     loga = -np.log1p(bg["z"])
     f = bg["sigma_A_vf [1/Mpc]"] / (np.exp(loga) * bg["H [1/Mpc]"])
     start = -np.log1p(d["z_rec"])
@@ -53,7 +51,5 @@ def test_against_the_background_file(class_bin, tmp_path):
 
 
 def test_no_shear_without_a_vector_field(class_bin, tmp_path):
-    text = "h = 0.6736\nomega_cdm = 0.12\nwrite parameters = yes\nroot = %s/run_\n" % tmp_path
-    status, _, err, _ = run_class(text, tmp_path)
-    assert status == 0, err
-    assert "shear_a20" not in derived(str(tmp_path / "run_parameters.ini"))
+    root = run_class_params({"h": 0.6736, "omega_cdm": 0.12, "write parameters": "yes"}, tmp_path)
+    assert "shear_a20" not in derived(root + "parameters.ini")

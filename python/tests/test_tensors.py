@@ -3,7 +3,7 @@ raw_cl and lensed_cl carry the tensor spectra as ./class's cl.dat and cl_lensed.
 input (BB: the primordial B modes, plus the lensing B modes in lensed_cl)."""
 import numpy as np
 
-from conftest import read_class_file, run_class
+from conftest import read_class_file, run_class_params
 
 from classy import Class
 
@@ -20,11 +20,9 @@ def test_tensor_cl_against_the_command_line(tmp_path):
     c.compute()
     raw, lensed = c.raw_cl(), c.lensed_cl()
     c.struct_cleanup()
-    text = "".join("%s = %s\n" % kv for kv in {**LCDM, **RUN}.items()) + "root = %s/run_\n" % tmp_path
-    status, _, err, _ = run_class(text, tmp_path)
-    assert status == 0, err
+    root = run_class_params({**LCDM, **RUN}, tmp_path)
     for name, got in (("cl.dat", raw), ("cl_lensed.dat", lensed)):
-        f = read_class_file(str(tmp_path / ("run_" + name)))
+        f = read_class_file(root + name)
         ell = f["l"].astype(int)
         for key, col in (("tt", "TT"), ("ee", "EE"), ("bb", "BB")):
             ours = ell * (ell + 1) * got[key][ell] / (2 * np.pi)
