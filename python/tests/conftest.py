@@ -10,22 +10,14 @@ sys.path.insert(0, os.path.join(ROOT, "python"))
 CLASS_BIN = os.path.abspath(os.path.join(ROOT, os.environ.get("CLASS_BIN", "class")))
 
 import classy  # noqa: E402  (the module built in place by `make python`)
+from classfile import read_columns  # noqa: E402
 
 
 def read_class_file(path):
-    """A CLASS output file read independently of classy: {column name: numpy array}."""
-    import re
-
-    import numpy as np
-
-    names = None
-    with open(path) as f:
-        for line in f:
-            if line.startswith("#") and re.search(r"\b1:", line):
-                names = [n.strip() for n in re.split(r"\s*\b\d+:", line[1:])[1:]]
-    data = np.loadtxt(path, ndmin=2)
-    assert names is not None and data.shape[1] == len(names), path
-    return {n: data[:, i] for i, n in enumerate(names)}
+    """A CLASS output file read independently of classy (python/classfile.py): {column name: array}."""
+    table = read_columns(path)
+    assert all(len(c) == len(next(iter(table.values()))) for c in table.values()), path
+    return table
 
 
 def run_class(ini_text, tmp_path, name="run.ini"):
@@ -34,6 +26,14 @@ def run_class(ini_text, tmp_path, name="run.ini"):
     path.write_text(ini_text)
     p = subprocess.run([CLASS_BIN, str(path)], capture_output=True, text=True, cwd=str(tmp_path), timeout=120)
     return p.returncode, p.stdout, p.stderr, str(path)
+
+
+def run_class_params(params, tmp_path):
+    """./class on the parameters {key: value} with root tmp_path/run_; asserts it succeeds and returns that root."""
+    root = "%s/run_" % tmp_path
+    status, _, err, _ = run_class("".join("%s = %s\n" % kv for kv in params.items()) + "root = %s\n" % root, tmp_path)
+    assert status == 0, err
+    return root
 
 
 @pytest.fixture(scope="session")
