@@ -179,14 +179,14 @@ static void test_linalg(void) {
   int pos0 = 0;
   while (pos0 < NA && perm[pos0] != 0) pos0++;
   CHECK(pos0 >= NA - 3, "the variable coupled to all is eliminated at %d of %d", pos0, NA);
-  int fill_natural = 0, fill_ordered = 0;
+  int fill_natural, fill_ordered;
   memcpy(la, Ar, sizeof(Ar));
   CHECK(lu_factor(la, NA, pivo) == 0, "LU of the arrow matrix");
-  for (int q = 0; q < NA * NA; q++) fill_natural += la[q] != 0.0;
+  fill_natural = lu_nonzeros(NA, pivo);
   for (int j = 0; j < NA; j++)
     for (int i = 0; i < NA; i++) la[j * NA + i] = Ar[perm[j] * NA + perm[i]];
   CHECK(lu_factor(la, NA, pivo) == 0, "LU of the reordered arrow matrix");
-  for (int q = 0; q < NA * NA; q++) fill_ordered += la[q] != 0.0;
+  fill_ordered = lu_nonzeros(NA, pivo);
   for (int i = 0; i < NA; i++) bp[i] = ba[perm[i]];
   lu_solve(la, NA, pivo, bp);
   for (int i = 0; i < NA; i++) CHECK_ABS(bp[i], xa[perm[i]], 1e-13, "reordered LU solve");

@@ -7,13 +7,6 @@
 /* The inner loop of lu_factor carries `omp simd`: the build uses -fopenmp, and at -O2 GCC would not vectorise
  * loops of unknown length by itself. */
 
-/* Appends the rows of the non-zeros of c[lo..hi) to idx from index m; returns the new end. */
-static int add_nonzeros(const double *c, int lo, int hi, int *idx, int m) {
-  for (int i = lo; i < hi; i++)
-    if (c[i] != 0.0) idx[m++] = i;
-  return m;
-}
-
 int lu_factor(double *a, int n, int *piv) {
   for (int k = 0; k < n; k++) {
     double *ck = a + (size_t)k * n;
@@ -46,20 +39,26 @@ int lu_factor(double *a, int n, int *piv) {
       for (int i = k + 1; i <= last; i++) cj[i] -= akj * lk[i];
     }
   }
-  /* the rows of the non-zeros of the final columns (later row swaps move entries of earlier
-   * columns) for lu_solve: L below the diagonal, then U above it */
-  int *off = piv + n, *idx = piv + 3 * n + 1, m = 0;
+  /* the final factors (later row swaps move entries of earlier columns) packed column by column to the
+   * front of a, with their rows: U above the diagonal, 1/U_jj, L below it. lu_solve then reads its
+   * values in sequence. A write never overtakes the reads (m <= j n + i), so the packing is in place. */
+  int *start = piv + n, *idx = piv + 3 * n + 1, m = 0;
   for (int j = 0; j < n; j++) {
-    off[j] = m;
-    m = add_nonzeros(a + (size_t)j * n, j + 1, n, idx, m);
+    const double *cj = a + (size_t)j * n;
+    start[2 * j] = m;
+    for (int i = 0; i < n; i++) {
+      if (i == j) start[2 * j + 1] = m;
+      if (cj[i] != 0.0 || i == j) {
+        idx[m] = i;
+        a[m++] = cj[i];
+      }
+    }
   }
-  for (int j = 0; j < n; j++) {
-    off[n + j] = m;
-    m = add_nonzeros(a + (size_t)j * n, 0, j, idx, m);
-  }
-  off[2 * n] = m;
+  start[2 * n] = m;
   return 0;
 }
+
+int lu_nonzeros(int n, const int *piv) { return piv[3 * n]; }
 
 /* bit sets of n bits in words of 64 */
 static int bit_get(const uint64_t *set, int i) {
@@ -105,7 +104,7 @@ void lu_min_degree_order(const double *a, int n, int *perm, uint64_t *work) {
 }
 
 void lu_solve(const double *restrict lu, int n, const int *restrict piv, double *restrict b) {
-  const int *off = piv + n, *idx = piv + 3 * n + 1;
+  const int *start = piv + n, *idx = piv + 3 * n + 1;
   for (int k = 0; k < n; k++) {
     int p = piv[k];
     if (p != k) {
@@ -115,15 +114,14 @@ void lu_solve(const double *restrict lu, int n, const int *restrict piv, double 
     }
   }
   for (int j = 0; j < n; j++) { /* L y = P b, column by column */
-    const double *cj = lu + (size_t)j * n;
     double x = b[j];
     if (x == 0.0) continue;
-    for (int q = off[j]; q < off[j + 1]; q++) b[idx[q]] -= x * cj[idx[q]];
+    for (int q = start[2 * j + 1] + 1; q < start[2 * j + 2]; q++) b[idx[q]] -= x * lu[q];
   }
   for (int j = n - 1; j >= 0; j--) { /* U x = y; the diagonal holds 1/U_jj */
-    const double *cj = lu + (size_t)j * n;
-    double x = b[j] *= cj[j];
+    int d = start[2 * j + 1];
+    double x = b[j] *= lu[d];
     if (x == 0.0) continue;
-    for (int q = off[n + j]; q < off[n + j + 1]; q++) b[idx[q]] -= x * cj[idx[q]];
+    for (int q = start[2 * j]; q < d; q++) b[idx[q]] -= x * lu[q];
   }
 }

@@ -8,14 +8,18 @@
 
 /* Factorises the n x n column-major a in place into L (unit lower, below the diagonal) and U
  * (on and above it, with the diagonal stored as 1/U_kk: lu_solve then multiplies instead of
- * dividing). piv has LU_IWORK(n) entries: piv[k] is the row swapped with row k at step k, then
- * come the rows of the non-zeros of each column of L and of U, with which lu_solve touches only
- * those (sparse matrices in a fill-reducing order, lu_min_degree_order, have a few per column);
- * lu_factor skips the zeros below the last non-zero of each column. Returns 0, or
- * 1 + the index of the first zero (or non-finite) pivot when the matrix is singular (a is then left
- * partly factorised). */
+ * dividing), then packs the factors' non-zeros to the front of a, column by column, for lu_solve
+ * alone (it touches only those, in sequence: sparse matrices in a fill-reducing order,
+ * lu_min_degree_order, have a few per column). piv has LU_IWORK(n) entries: piv[k] is the row
+ * swapped with row k at step k, then come where each packed column and its diagonal begin and the
+ * row of each packed value. lu_factor skips the zeros below the last non-zero of each column.
+ * Returns 0, or 1 + the index of the first zero (or non-finite) pivot when the matrix is singular
+ * (a is then left partly factorised, unpacked). */
 #define LU_IWORK(n) ((n) * (n) + 4 * (n) + 1)
 int lu_factor(double *a, int n, int *piv);
+
+/* The number of values lu_factor packed (the non-zeros of L and U and the whole diagonal). */
+int lu_nonzeros(int n, const int *piv);
 
 /* Solves A x = b with the factors from lu_factor; b is overwritten by x. */
 void lu_solve(const double *lu, int n, const int *piv, double *b);
