@@ -4,57 +4,57 @@
 #include <stddef.h>
 #include <string.h>
 
-/* The inner loop of lu_factor carries `omp simd`: the build uses -fopenmp, and at -O2 GCC would not vectorise
- * loops of unknown length by itself. */
-
+/* Left-looking (column by column, Gilbert & Peierls' order of work): column j receives, in the order
+ * k = 0..j-1, row k's swap and then the update by column k of L where its entry k is non-zero; then its
+ * pivot is chosen and it is packed. Every entry thus sees the same operations in the same order as in
+ * the textbook right-looking elimination, but only the non-zeros of L are touched, and each column of L
+ * keeps the row order of its own step (lu_solve interleaves the swaps as this does). */
 int lu_factor(double *a, int n, int *piv) {
-  for (int k = 0; k < n; k++) {
-    double *ck = a + (size_t)k * n;
-    int p = k;
-    double amax = fabs(ck[k]);
-    for (int i = k + 1; i < n; i++)
-      if (fabs(ck[i]) > amax) amax = fabs(ck[i]), p = i;
-    piv[k] = p;
-    if (amax == 0.0 || !isfinite(amax)) return k + 1;
-    if (p != k)
-      for (int j = 0; j < n; j++) {
-        double t = a[(size_t)j * n + k];
-        a[(size_t)j * n + k] = a[(size_t)j * n + p];
-        a[(size_t)j * n + p] = t;
-      }
-    double inv = 1.0 / ck[k];
-    ck[k] = inv;
-    int last = k; /* the last non-zero of this column of L: sparse systems stop early */
-    for (int i = k + 1; i < n; i++)
-      if (ck[i] != 0.0) {
-        ck[i] *= inv;
-        last = i;
-      }
-    for (int j = k + 1; j < n && last > k; j++) { /* column j -= a_kj * column k of L */
-      double *restrict cj = a + (size_t)j * n;
-      const double *restrict lk = ck;
-      double akj = cj[k];
-      if (akj == 0.0) continue;
-#pragma omp simd
-      for (int i = k + 1; i <= last; i++) cj[i] -= akj * lk[i];
-    }
-  }
-  /* the final factors (later row swaps move entries of earlier columns) packed column by column to the
-   * front of a, with their rows: U above the diagonal, 1/U_jj, L below it. lu_solve then reads its
-   * values in sequence. A write never overtakes the reads (m <= j n + i), so the packing is in place. */
   int *start = piv + n, *idx = piv + 3 * n + 1, m = 0;
+  start[0] = 0;
   for (int j = 0; j < n; j++) {
-    const double *cj = a + (size_t)j * n;
-    start[2 * j] = m;
-    for (int i = 0; i < n; i++) {
-      if (i == j) start[2 * j + 1] = m;
-      if (cj[i] != 0.0 || i == j) {
-        idx[m] = i;
-        a[m++] = cj[i];
+    double *x = a + (size_t)j * n;
+    for (int k = 0; k < j; k++) {
+      int p = piv[k];
+      if (p != k) {
+        double t = x[k];
+        x[k] = x[p];
+        x[p] = t;
       }
+      double xk = x[k];
+      if (xk == 0.0) continue;
+      for (int q = start[2 * k + 1] + 1; q < start[2 * k + 2]; q++) x[idx[q]] -= a[q] * xk;
     }
+    int p = j;
+    double amax = fabs(x[j]);
+    for (int i = j + 1; i < n; i++)
+      if (fabs(x[i]) > amax) amax = fabs(x[i]), p = i;
+    piv[j] = p;
+    if (amax == 0.0 || !isfinite(amax)) return j + 1;
+    if (p != j) {
+      double t = x[j];
+      x[j] = x[p];
+      x[p] = t;
+    }
+    double inv = 1.0 / x[j];
+    x[j] = inv;
+    /* packed to the front: U above the diagonal, 1/U_jj, L below it (scaled). A write never overtakes
+     * the reads (m <= j n + i), and the packed columns k < j lie below column j. */
+    for (int i = 0; i < j; i++)
+      if (x[i] != 0.0) {
+        idx[m] = i;
+        a[m++] = x[i];
+      }
+    start[2 * j + 1] = m;
+    idx[m] = j;
+    a[m++] = inv;
+    for (int i = j + 1; i < n; i++)
+      if (x[i] != 0.0) {
+        idx[m] = i;
+        a[m++] = x[i] * inv;
+      }
+    start[2 * j + 2] = m; /* where the next column begins: the end of this one */
   }
-  start[2 * n] = m;
   return 0;
 }
 
@@ -105,15 +105,13 @@ void lu_min_degree_order(const double *a, int n, int *perm, uint64_t *work) {
 
 void lu_solve(const double *restrict lu, int n, const int *restrict piv, double *restrict b) {
   const int *start = piv + n, *idx = piv + 3 * n + 1;
-  for (int k = 0; k < n; k++) {
-    int p = piv[k];
-    if (p != k) {
-      double t = b[k];
-      b[k] = b[p];
+  for (int j = 0; j < n; j++) { /* L y = P b, column by column, each after its row's swap */
+    int p = piv[j];
+    if (p != j) {
+      double t = b[j];
+      b[j] = b[p];
       b[p] = t;
     }
-  }
-  for (int j = 0; j < n; j++) { /* L y = P b, column by column */
     double x = b[j];
     if (x == 0.0) continue;
     for (int q = start[2 * j + 1] + 1; q < start[2 * j + 2]; q++) b[idx[q]] -= x * lu[q];
