@@ -14,6 +14,8 @@ int lu_factor(double *a, int n, int *piv) {
   start[0] = 0;
   for (int j = 0; j < n; j++) {
     double *x = a + (size_t)j * n;
+    /* packed to the front as they become final: U above the diagonal, 1/U_jj, L below it (scaled). A
+     * write never overtakes the reads (m <= j n + i), and the packed columns k < j lie below column j. */
     for (int k = 0; k < j; k++) {
       int p = piv[k];
       if (p != k) {
@@ -21,38 +23,35 @@ int lu_factor(double *a, int n, int *piv) {
         x[k] = x[p];
         x[p] = t;
       }
-      double xk = x[k];
+      double xk = x[k]; /* final: the later steps change rows below k only */
       if (xk == 0.0) continue;
       for (int q = start[2 * k + 1] + 1; q < start[2 * k + 2]; q++) x[idx[q]] -= a[q] * xk;
+      idx[m] = k;
+      a[m++] = xk;
     }
-    int p = j;
-    double amax = fabs(x[j]);
-    for (int i = j + 1; i < n; i++)
-      if (fabs(x[i]) > amax) amax = fabs(x[i]), p = i;
-    piv[j] = p;
+    /* the first row of the largest |x_i|, i >= j: its value first (vectorised), then where it is */
+    double amax = 0.0;
+#pragma omp simd reduction(max : amax)
+    for (int i = j; i < n; i++) amax = fabs(x[i]) > amax ? fabs(x[i]) : amax;
     if (amax == 0.0 || !isfinite(amax)) return j + 1;
+    int p = j;
+    while (fabs(x[p]) != amax) p++;
+    piv[j] = p;
     if (p != j) {
       double t = x[j];
       x[j] = x[p];
       x[p] = t;
     }
     double inv = 1.0 / x[j];
-    x[j] = inv;
-    /* packed to the front: U above the diagonal, 1/U_jj, L below it (scaled). A write never overtakes
-     * the reads (m <= j n + i), and the packed columns k < j lie below column j. */
-    for (int i = 0; i < j; i++)
-      if (x[i] != 0.0) {
-        idx[m] = i;
-        a[m++] = x[i];
-      }
     start[2 * j + 1] = m;
     idx[m] = j;
     a[m++] = inv;
-    for (int i = j + 1; i < n; i++)
-      if (x[i] != 0.0) {
-        idx[m] = i;
-        a[m++] = x[i] * inv;
-      }
+    for (int i = j + 1; i < n; i++) { /* without branches: the slot m is overwritten when x_i = 0 */
+      double v = x[i];
+      idx[m] = i;
+      a[m] = v * inv;
+      m += v != 0.0;
+    }
     start[2 * j + 2] = m; /* where the next column begins: the end of this one */
   }
   return 0;
