@@ -51,6 +51,8 @@ struct ndf15 {
   double *J, *M; /* Jacobian and LU factors of the iteration matrix (in the order perm) */
   int *piv;
   int *perm;           /* row and column i of M are those of variable perm[i] */
+  int *nz_M, *nz_J;    /* the non-zeros of J: their places in M (column-major, in the order perm) and in J */
+  int n_nz;            /* how many; -1: to be found again (a new J or a new order) */
   int perm_valid;      /* perm was found in this integration, for the pattern of version perm_version */
   long perm_version;
   uint64_t *order_work;
@@ -81,7 +83,7 @@ static void *ndf_alloc(int n_max, vf_err *err) {
   size_t nd = (size_t)n_max * (MAXK + 2 + 9) + 2 * (size_t)n_max * n_max;
   size_t n_words = LU_ORDER_WORK(n_max);
   s->mem = vf_calloc(nd * sizeof(double) + n_words * sizeof(uint64_t) +
-                         ((size_t)LU_IWORK(n_max) + n_max) * sizeof(int), 1, err);
+                         ((size_t)LU_IWORK(n_max) + n_max + 2 * (size_t)n_max * n_max) * sizeof(int), 1, err);
   if (s->mem == NULL) {
     free(s);
     return NULL;
@@ -95,6 +97,8 @@ static void *ndf_alloc(int n_max, vf_err *err) {
   s->order_work = (uint64_t *)p;
   s->piv = (int *)(s->order_work + n_words);
   s->perm = s->piv + LU_IWORK(n_max);
+  s->nz_M = s->perm + n_max;
+  s->nz_J = s->nz_M + (size_t)n_max * n_max;
   return s;
 }
 
@@ -152,6 +156,7 @@ static int ndf_start(void *state, struct ode_ctx *ctx, double t0, const double *
   VF_TRY(err, ode_jacobian(ctx, t0, y0, s->f0, h, s->w, s->J, 0, err));
   s->t_J = t0;
   s->perm_valid = 0;
+  s->n_nz = -1;
   memset(s->dif, 0, (size_t)n * (MAXK + 2) * sizeof(double));
   for (int i = 0; i < n; i++) s->dif[i] = h * s->f0[i];
   s->hdif = s->absh = fabs(h);
@@ -174,12 +179,19 @@ static int factorise(struct ndf15 *s, struct ode_ctx *ctx, double hinvGak, int f
     lu_min_degree_order(s->J, n, s->perm, s->order_work);
     s->perm_valid = 1;
     s->perm_version = ctx->pattern_version;
+    s->n_nz = -1;
   }
   const int *perm = s->perm;
-  for (int j = 0; j < n; j++) {
-    const double *J_col = s->J + perm[j]; /* J is row-major: J_ab = J[a n + b] */
-    for (int i = 0; i < n; i++) s->M[j * n + i] = -hinvGak * J_col[(size_t)perm[i] * n];
+  if (s->n_nz < 0) { /* once per J: then each LU writes only J's non-zeros */
+    s->n_nz = 0;
+    for (int j = 0; j < n; j++)
+      for (int i = 0; i < n; i++) {
+        int q = perm[i] * n + perm[j]; /* J is row-major: J_ab = J[a n + b] */
+        if (s->J[q] != 0.0) s->nz_M[s->n_nz] = j * n + i, s->nz_J[s->n_nz++] = q;
+      }
   }
+  memset(s->M, 0, (size_t)n * n * sizeof(double));
+  for (int q = 0; q < s->n_nz; q++) s->M[s->nz_M[q]] = -hinvGak * s->J[s->nz_J[q]];
   for (int i = 0; i < n; i++) s->M[i * n + i] += 1.0;
   ctx->stats.n_lu++;
   int sing = lu_factor(s->M, n, s->piv);
@@ -250,6 +262,7 @@ static int new_jacobian(struct ndf15 *s, struct ode_ctx *ctx, double t_new, doub
   VF_TRY(err, ode_rhs(ctx, t_new, s->pred, s->f0, err));
   VF_TRY(err, ode_jacobian(ctx, t_new, s->pred, s->f0, h, s->w, s->J, full, err));
   s->t_J = t_new;
+  s->n_nz = -1;
   s->j_current = 1;
   s->lu_valid = 0;
   return VF_OK;
