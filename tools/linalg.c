@@ -29,10 +29,14 @@ int lu_factor(double *a, int n, int *piv) {
       idx[m] = k;
       a[m++] = xk;
     }
-    /* the first row of the largest |x_i|, i >= j: its value first (vectorised), then where it is */
-    double amax = 0.0;
-#pragma omp simd reduction(max : amax)
-    for (int i = j; i < n; i++) amax = fabs(x[i]) > amax ? fabs(x[i]) : amax;
+    /* the first row of the largest |x_i|, i >= j: its value first (four independent maxima, no
+     * dependence of one comparison on the last), then where it is */
+    double mx[4] = {0.0, 0.0, 0.0, 0.0};
+    int i = j;
+    for (; i + 4 <= n; i += 4)
+      for (int l = 0; l < 4; l++) mx[l] = fabs(x[i + l]) > mx[l] ? fabs(x[i + l]) : mx[l];
+    for (; i < n; i++) mx[0] = fabs(x[i]) > mx[0] ? fabs(x[i]) : mx[0];
+    double amax = fmax(fmax(mx[0], mx[1]), fmax(mx[2], mx[3]));
     if (amax == 0.0 || !isfinite(amax)) return j + 1;
     int p = j;
     while (fabs(x[p]) != amax) p++;
