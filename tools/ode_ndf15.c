@@ -215,16 +215,19 @@ static int newton(struct ndf15 *s, struct ode_ctx *ctx, double t_new, double hin
   *ok = 0;
   for (int iter = 1; iter <= MAXIT; iter++) {
     VF_TRY(err, ode_rhs(ctx, t_new, ynew, s->del, err));
-    for (int i = 0; i < n; i++) s->del[i] = hinvGak * s->del[i] - (s->psi[i] + s->d[i]);
-    for (int i = 0; i < n; i++) s->b_perm[i] = s->del[s->perm[i]];
-    lu_solve(s->M, n, s->piv, s->b_perm);
-    for (int i = 0; i < n; i++) s->del[s->perm[i]] = s->b_perm[i];
-    if (rc != 1.0)
-      for (int i = 0; i < n; i++) s->del[i] *= scale;
-    double newnrm = ode_norm(n, s->del, s->w);
+    /* the residual in the order of M, the correction back from it (one pass each) */
     for (int i = 0; i < n; i++) {
-      s->d[i] += s->del[i];
-      ynew[i] = s->pred[i] + s->d[i];
+      int v = s->perm[i];
+      s->b_perm[i] = hinvGak * s->del[v] - (s->psi[v] + s->d[v]);
+    }
+    lu_solve(s->M, n, s->piv, s->b_perm);
+    double newnrm = 0.0; /* ode_norm of the correction */
+    for (int i = 0; i < n; i++) {
+      int v = s->perm[i];
+      double c = rc != 1.0 ? s->b_perm[i] * scale : s->b_perm[i], a = fabs(c) * s->w[v];
+      if (a > newnrm) newnrm = a;
+      s->d[v] += c;
+      ynew[v] = s->pred[v] + s->d[v];
     }
     if (newnrm <= minnrm) {
       *ok = 1;
