@@ -1,6 +1,6 @@
 /* Linear algebra for the stiff integrators: LU factorisation with partial pivoting of a dense
- * column-major matrix (a[j*n+i] = A_ij, so that the inner loops run over contiguous memory and
- * vectorise), the triangular solves that reuse it and skip its zeros, and a fill-reducing order. */
+ * column-major matrix (a[j*n+i] = A_ij, so that the inner loops run over contiguous memory), the
+ * triangular solves that reuse it and skip its zeros, and a fill-reducing order. */
 #ifndef VF_LINALG_H
 #define VF_LINALG_H
 
@@ -8,13 +8,14 @@
 
 /* Factorises the n x n column-major a in place into L (unit lower, below the diagonal) and U
  * (on and above it, with the diagonal stored as 1/U_kk: lu_solve then multiplies instead of
- * dividing), then packs the factors' non-zeros to the front of a, column by column, for lu_solve
- * alone (it touches only those, in sequence: sparse matrices in a fill-reducing order,
- * lu_min_degree_order, have a few per column). piv has LU_IWORK(n) entries: piv[k] is the row
- * swapped with row k at step k, then come where each packed column and its diagonal begin and the
- * row of each packed value. lu_factor skips the zeros below the last non-zero of each column.
- * Returns 0, or 1 + the index of the first zero (or non-finite) pivot when the matrix is singular
- * (a is then left partly factorised, unpacked). */
+ * dividing), column by column (left-looking: each column is updated by the non-zeros of the
+ * columns of L before it, so that the work follows the factors' non-zeros: sparse matrices in a
+ * fill-reducing order, lu_min_degree_order, have a few per column), and packs the non-zeros of each
+ * finished column to the front of a, for lu_solve alone. piv has LU_IWORK(n) entries: piv[k] is
+ * the row swapped with row k at step k, then come where each packed column and its diagonal begin
+ * and the row of each packed value (a column of L keeps the row order of its own step). Returns 0,
+ * or 1 + the index of the first zero (or non-finite) pivot when the matrix is singular (a is then
+ * left partly factorised and partly packed). */
 #define LU_IWORK(n) ((n) * (n) + 4 * (n) + 1)
 int lu_factor(double *a, int n, int *piv);
 
