@@ -4,62 +4,64 @@
 #include <stddef.h>
 #include <string.h>
 
-/* The inner loop of lu_factor carries `omp simd`: the build uses -fopenmp, and at -O2 GCC would not vectorise
- * loops of unknown length by itself. */
-
-/* Appends the rows of the non-zeros of c[lo..hi) to idx from index m; returns the new end. */
-static int add_nonzeros(const double *c, int lo, int hi, int *idx, int m) {
-  for (int i = lo; i < hi; i++)
-    if (c[i] != 0.0) idx[m++] = i;
-  return m;
-}
-
+/* Left-looking (column by column, Gilbert & Peierls' order of work): column j receives, in the order
+ * k = 0..j-1, row k's swap and then the update by column k of L where its entry k is non-zero; then its
+ * pivot is chosen and it is packed. Every entry thus sees the same operations in the same order as in
+ * the textbook right-looking elimination, but only the non-zeros of L are touched, and each column of L
+ * keeps the row order of its own step (lu_solve interleaves the swaps as this does). */
 int lu_factor(double *a, int n, int *piv) {
-  for (int k = 0; k < n; k++) {
-    double *ck = a + (size_t)k * n;
-    int p = k;
-    double amax = fabs(ck[k]);
-    for (int i = k + 1; i < n; i++)
-      if (fabs(ck[i]) > amax) amax = fabs(ck[i]), p = i;
-    piv[k] = p;
-    if (amax == 0.0 || !isfinite(amax)) return k + 1;
-    if (p != k)
-      for (int j = 0; j < n; j++) {
-        double t = a[(size_t)j * n + k];
-        a[(size_t)j * n + k] = a[(size_t)j * n + p];
-        a[(size_t)j * n + p] = t;
+  int *start = piv + n, *idx = piv + 3 * n + 1, m = 0;
+  start[0] = 0;
+  for (int j = 0; j < n; j++) {
+    double *x = a + (size_t)j * n;
+    /* packed to the front as they become final: U above the diagonal, 1/U_jj, L below it (scaled). A
+     * write never overtakes the reads (m <= j n + i), and the packed columns k < j lie below column j. */
+    for (int k = 0; k < j; k++) {
+      int p = piv[k];
+      if (p != k) {
+        double t = x[k];
+        x[k] = x[p];
+        x[p] = t;
       }
-    double inv = 1.0 / ck[k];
-    ck[k] = inv;
-    int last = k; /* the last non-zero of this column of L: sparse systems stop early */
-    for (int i = k + 1; i < n; i++)
-      if (ck[i] != 0.0) {
-        ck[i] *= inv;
-        last = i;
-      }
-    for (int j = k + 1; j < n && last > k; j++) { /* column j -= a_kj * column k of L */
-      double *restrict cj = a + (size_t)j * n;
-      const double *restrict lk = ck;
-      double akj = cj[k];
-      if (akj == 0.0) continue;
-#pragma omp simd
-      for (int i = k + 1; i <= last; i++) cj[i] -= akj * lk[i];
+      double xk = x[k]; /* final: the later steps change rows below k only */
+      if (xk == 0.0) continue;
+      for (int q = start[2 * k + 1] + 1; q < start[2 * k + 2]; q++) x[idx[q]] -= a[q] * xk;
+      idx[m] = k;
+      a[m++] = xk;
     }
+    /* the first row of the largest |x_i|, i >= j: its value first (four independent maxima, no
+     * dependence of one comparison on the last), then where it is */
+    double mx[4] = {0.0, 0.0, 0.0, 0.0};
+    int i = j;
+    for (; i + 4 <= n; i += 4)
+      for (int l = 0; l < 4; l++) mx[l] = fabs(x[i + l]) > mx[l] ? fabs(x[i + l]) : mx[l];
+    for (; i < n; i++) mx[0] = fabs(x[i]) > mx[0] ? fabs(x[i]) : mx[0];
+    double amax = fmax(fmax(mx[0], mx[1]), fmax(mx[2], mx[3]));
+    if (amax == 0.0 || !isfinite(amax)) return j + 1;
+    int p = j;
+    while (fabs(x[p]) != amax) p++;
+    piv[j] = p;
+    if (p != j) {
+      double t = x[j];
+      x[j] = x[p];
+      x[p] = t;
+    }
+    double inv = 1.0 / x[j];
+    start[2 * j + 1] = m;
+    idx[m] = j;
+    a[m++] = inv;
+    for (int i = j + 1; i < n; i++) { /* without branches: the slot m is overwritten when x_i = 0 */
+      double v = x[i];
+      idx[m] = i;
+      a[m] = v * inv;
+      m += v != 0.0;
+    }
+    start[2 * j + 2] = m; /* where the next column begins: the end of this one */
   }
-  /* the rows of the non-zeros of the final columns (later row swaps move entries of earlier
-   * columns) for lu_solve: L below the diagonal, then U above it */
-  int *off = piv + n, *idx = piv + 3 * n + 1, m = 0;
-  for (int j = 0; j < n; j++) {
-    off[j] = m;
-    m = add_nonzeros(a + (size_t)j * n, j + 1, n, idx, m);
-  }
-  for (int j = 0; j < n; j++) {
-    off[n + j] = m;
-    m = add_nonzeros(a + (size_t)j * n, 0, j, idx, m);
-  }
-  off[2 * n] = m;
   return 0;
 }
+
+int lu_nonzeros(int n, const int *piv) { return piv[3 * n]; }
 
 /* bit sets of n bits in words of 64 */
 static int bit_get(const uint64_t *set, int i) {
@@ -105,25 +107,22 @@ void lu_min_degree_order(const double *a, int n, int *perm, uint64_t *work) {
 }
 
 void lu_solve(const double *restrict lu, int n, const int *restrict piv, double *restrict b) {
-  const int *off = piv + n, *idx = piv + 3 * n + 1;
-  for (int k = 0; k < n; k++) {
-    int p = piv[k];
-    if (p != k) {
-      double t = b[k];
-      b[k] = b[p];
+  const int *start = piv + n, *idx = piv + 3 * n + 1;
+  for (int j = 0; j < n; j++) { /* L y = P b, column by column, each after its row's swap */
+    int p = piv[j];
+    if (p != j) {
+      double t = b[j];
+      b[j] = b[p];
       b[p] = t;
     }
-  }
-  for (int j = 0; j < n; j++) { /* L y = P b, column by column */
-    const double *cj = lu + (size_t)j * n;
     double x = b[j];
     if (x == 0.0) continue;
-    for (int q = off[j]; q < off[j + 1]; q++) b[idx[q]] -= x * cj[idx[q]];
+    for (int q = start[2 * j + 1] + 1; q < start[2 * j + 2]; q++) b[idx[q]] -= x * lu[q];
   }
   for (int j = n - 1; j >= 0; j--) { /* U x = y; the diagonal holds 1/U_jj */
-    const double *cj = lu + (size_t)j * n;
-    double x = b[j] *= cj[j];
+    int d = start[2 * j + 1];
+    double x = b[j] *= lu[d];
     if (x == 0.0) continue;
-    for (int q = off[n + j]; q < off[n + j + 1]; q++) b[idx[q]] -= x * cj[idx[q]];
+    for (int q = start[2 * j]; q < d; q++) b[idx[q]] -= x * lu[q];
   }
 }
