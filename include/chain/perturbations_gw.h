@@ -8,6 +8,7 @@
 #ifndef VF_PERTURBATIONS_GW_H
 #define VF_PERTURBATIONS_GW_H
 
+#include "perturbations_mode.h"
 #include "perturbations_types.h"
 
 /* One thread's record of a mode's source and its wave integrator: the wave (u, u') and the free-streaming
@@ -20,6 +21,8 @@ struct pt_gw_record {
   int n_y, offset[BG_MAX_SPECIES];
   double *y_ini; /* the integration's state */
   struct ode_driver *drv;
+  int splined;    /* pt_gw_solve splined the record (0: nothing was sourced) */
+  double H_size;  /* the driven wave's size, max |S| min(tau^2, 1/k^2) */
 };
 
 int pt_gw_record_alloc(struct pt_gw_record *r, const struct perturbations *pt, const struct background *ba,
@@ -38,5 +41,15 @@ double pt_gw_tau_wkb(const struct perturbations *pt, double k, double tau_smooth
  * driven part S/k^2). tau_smooth: as pt_gw_tau_wkb. */
 int pt_gw_solve(struct perturbations *pt, const struct background *ba, struct pt_gw_record *r, int ia, int ik,
                 double tau_smooth, struct pt_history *hist, vf_err *err);
+
+/* gw_cl, after pt_gw_solve: the wave of mode (ia, ik) driven by the record with the photons' (and the other
+ * species') tensor hierarchies, on the tensor instance pt->gw_cl_tensors (perturbations_tensor.c), into
+ * pt->gw_cl_sources: T and P_s per unit curvature R (zero when nothing was sourced). */
+int pt_gw_cl_solve(struct perturbations *pt, const struct background *ba, const struct thermodynamics *th,
+                   const struct pt_gw_record *r, struct pt_tensor_workspace *w, int ia, int ik, vf_err *err);
+
+/* After pt_gw_solve: the recorded source at tau (0 before the record, its last value after it; 0 when
+ * nothing was sourced). */
+int pt_gw_record_source(const struct pt_gw_record *r, double tau, double *S, int *hint, vf_err *err);
 
 #endif

@@ -190,6 +190,19 @@ struct perturbations {
   /* output = gw: per (angle, mode) [ia * n_k + ik], per unit primordial curvature R, the free wave's
    * (H'^2 + k^2 H^2) today (1/Mpc^2, a_0 = 1) and the time it was handed to the invariant (Mpc) */
   double *gw_energy, *gw_tau_wkb;
+  /* gw_cl = yes (with output gw and tCl or pCl): the sourced waves' C_l (cmb/gw_cl.h). Each mode k <= the
+   * tensor C_l's k_max (the first gw_cl_n_k modes) also integrates its wave with the photons' tensor
+   * hierarchy (perturbations_tensor.c, driven), on the layout and source times of the tensor instance
+   * gw_cl_tensors (set by the driver, initialised first): T and P_s per unit curvature R at
+   * gw_cl_sources[((ia * gw_cl_n_k + ik) * gw_cl_tensors->n_tau_src + it) * 2 + (0 | 1)]. */
+  int gw_cl;
+  const struct perturbations *gw_cl_tensors;
+  int gw_cl_n_k;
+  double *gw_cl_sources;
+  int gw_cl_test_source;            /* 1: the drive is S = -k^2 / sqrt2 instead of the waves' source (its wave is
+                                       sqrt3 (h - h(0)) of the primordial one: test/test_vfdm_gw_cl.c); no input key */
+  int tensor_layout_only;           /* a tensor instance that only lends its layout and times (gw_cl without t
+                                       in modes): no modes integrated */
   double tau_0;
   double tau_switch_hi;             /* tau at z = 100: upper bracket of the approximation switches */
 };

@@ -50,6 +50,10 @@ struct gw_spectrum {
 int spectra_gw_init(struct gw_spectrum *gw, const struct perturbations *pt, const struct background *ba,
                     const struct primordial *pm, vf_err *err);
 void spectra_gw_free(struct gw_spectrum *gw);
+/* The isotropic part's weights w[ia] over pt's angles, for any quantity that, as Omega_GW, carries sin^4 gamma_k
+ * times a function linear in cos^2 gamma_k between the angles (the sourced waves' C_l, cmb/gw_cl.h):
+ * iso = sum_ia w[ia] X(gamma_ia) (w = 0 at sin gamma_k = 0; with one angle 8/15 / sin^4). */
+int spectra_gw_direction_weights(const struct perturbations *pt, double *w, vf_err *err);
 /* The note on the approximation, or "" when none: a line for the file header and the terminal. */
 void spectra_gw_note(const struct gw_spectrum *gw, char *buf, size_t size);
 /* <root>gw.dat */

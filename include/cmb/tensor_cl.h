@@ -28,6 +28,11 @@ struct tensor_cl {
  * settings (l_logstep, l_linstep, bessel_x_step, bessel_j_cut). */
 int tensor_cl_init(struct tensor_cl *tc, const struct transfer_precision *trp, const struct perturbations *pt,
                    const struct primordial *pm, vf_err *err);
+/* The same from driven modes on the tensor instance pt's source times (the sourced waves, cmb/gw_cl.h): at k
+ * (n_k, increasing, reaching the tensor modes' k_max), T and P_s packed src[(ik * pt->n_tau_src + it) * 2 + 0|1],
+ * per unit of P_R(k) / 3: C_l^XY = 4 pi int dq/q (P_R / 3) Delta_l^X Delta_l^Y. */
+int tensor_cl_sourced_init(struct tensor_cl *tc, const struct transfer_precision *trp, const struct perturbations *pt,
+                           const double *k, int n_k, const double *src, const struct primordial *pm, vf_err *err);
 void tensor_cl_free(struct tensor_cl *tc);
 /* Adds the tensor spectra into hr's (for l <= min(l_max, hr->l_max)), allocating those hr lacks
  * (BB, and all four in a run without scalars: then hr->l_max = tc->l_max). */

@@ -11,6 +11,7 @@
 #include "cl_output.h"
 #include "derived.h"
 #include "epoch_derivative.h"
+#include "gw_cl.h"
 #include "harmonic.h"
 #include "input.h"
 #include "nonlinear.h"
@@ -61,6 +62,7 @@ struct cosmology {
   struct transfer tr;
   struct harmonic hr;
   struct tensor_cl tc; /* the tensor C_l, summed into hr */
+  struct gw_cl gwc;    /* gw_cl: the sourced waves' C_l (summed into hr and cla with t in modes) */
   struct lensing le;
   struct cl_angles cla; /* with a vector field: per-angle spectra; hr and le hold the isotropic part */
   struct shear_quadrupole sq; /* the CMB quadrupole of the background shear (a vector field's) */

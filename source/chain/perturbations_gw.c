@@ -75,7 +75,11 @@ void pt_gw_record_free(struct pt_gw_record *r) {
   memset(r, 0, sizeof *r);
 }
 
-void pt_gw_record_reset(struct pt_gw_record *r) { r->n = 0; }
+void pt_gw_record_reset(struct pt_gw_record *r) {
+  r->n = 0;
+  r->splined = 0;
+  r->H_size = 0;
+}
 
 int pt_gw_record_add(struct pt_gw_record *r, double tau, double S, double conf_H, double a, vf_err *err) {
   VF_CHECK(err, isfinite(S), "the source of the sourced waves is %g at tau = %g Mpc", S, tau);
@@ -208,6 +212,8 @@ int pt_gw_solve(struct perturbations *pt, const struct background *ba, struct pt
   int n_before = 0;
   if (hist != NULL)
     while (n_before < hist->n_rows && hist->row[(size_t)n_before * hist->n_col] <= tau_h) n_before++;
+  r->H_size = 0;
+  for (int i = 0; i < r->n; i++) r->H_size = fmax(r->H_size, fabs(r->y[(size_t)i * GW_N_COL + GW_S]) * fmin(r->x[i] * r->x[i], 1. / k2));
   if (scale == 0) { /* nothing sourced (gamma_k = 0, no shear): exactly 0 */
     pt->gw_energy[at] = 0;
     for (int j = 0; hist != NULL && j < hist->n_rows; j++)
@@ -215,6 +221,7 @@ int pt_gw_solve(struct perturbations *pt, const struct background *ba, struct pt
     return VF_OK;
   }
   VF_TRY(err, spline_init(r->x, r->y, r->n, GW_N_COL, SPLINE_NOT_A_KNOT, r->d2y, err));
+  r->splined = 1;
   struct wave w = {.r = r, .pt = pt, .k2 = k2, .inv_scale = 1. / scale};
   w.m.ba = ba;
   w.m.pr = &pt->pr;
@@ -267,4 +274,46 @@ int pt_gw_solve(struct perturbations *pt, const struct background *ba, struct pt
   pt->gw_energy[at] = up * up + k2 * u * u;
   if (hist != NULL) VF_TRY(err, history_after(r, hist, n_before, k, tau_h, u, up, err));
   return VF_OK;
+}
+
+int pt_gw_record_source(const struct pt_gw_record *r, double tau, double *S, int *hint, vf_err *err) {
+  *S = 0;
+  if (!r->splined || tau < r->x[0]) return VF_OK;
+  if (tau >= r->x[r->n - 1]) {
+    *S = r->y[(size_t)(r->n - 1) * GW_N_COL + GW_S];
+    return VF_OK;
+  }
+  double v[GW_N_COL];
+  VF_TRY(err, spline_eval(r->x, r->y, r->d2y, r->n, GW_N_COL, tau, v, hint, err));
+  *S = v[GW_S];
+  return VF_OK;
+}
+
+struct cl_drive {
+  const struct pt_gw_record *r;
+  double S_test; /* pt->gw_cl_test_source: this constant instead */
+  int hint;
+};
+
+static int cl_drive_source(void *ctx, double tau, double *S, vf_err *err) {
+  struct cl_drive *d = ctx;
+  if (d->S_test != 0) {
+    *S = d->S_test;
+    return VF_OK;
+  }
+  return pt_gw_record_source(d->r, tau, S, &d->hint, err);
+}
+
+int pt_gw_cl_solve(struct perturbations *pt, const struct background *ba, const struct thermodynamics *th,
+                   const struct pt_gw_record *r, struct pt_tensor_workspace *w, int ia, int ik, vf_err *err) {
+  const struct perturbations *pt_t = pt->gw_cl_tensors;
+  const double k = pt->k[ik];
+  double *out = pt->gw_cl_sources + ((size_t)ia * pt->gw_cl_n_k + ik) * pt_t->n_tau_src * 2;
+  struct cl_drive d = {.r = r, .S_test = pt->gw_cl_test_source ? -k * k / sqrt(2.) : 0};
+  if (!r->splined && d.S_test == 0) { /* nothing sourced: exactly 0 */
+    memset(out, 0, sizeof(double) * pt_t->n_tau_src * 2);
+    return VF_OK;
+  }
+  const struct pt_tensor_drive drive = {cl_drive_source, &d, r->x[0], d.S_test != 0 ? 1. / sqrt(2.) : r->H_size};
+  return pt_tensor_sourced_solve(pt_t, ba, th, w, k, &drive, out, err);
 }

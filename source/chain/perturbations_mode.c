@@ -38,6 +38,7 @@ struct pt_mode_workspace {
   double *acc;            /* with isocurvature modes: the weighted sum of their samples and sources */
   int gw;                 /* output = gw: the source of the waves is recorded (perturbations_gw.h) */
   struct pt_gw_record gw_record;
+  struct pt_tensor_workspace *gw_cl; /* gw_cl: the driven tensor modes' (pt->gw_cl_tensors's layout) */
   /* a piece's output times: the stage's (kind = their index) and, with gw, the times the waves' oscillating
    * source is read between the steps (kind = -1) */
   double *t_out;
@@ -79,6 +80,7 @@ int pt_workspace_alloc(const struct perturbations *pt, const struct background *
   }
   w->gw = pt->gw;
   if (w->gw) VF_TRY(err, pt_gw_record_alloc(&w->gw_record, pt, ba, err));
+  if (w->gw && pt->gw_cl_n_k > 0) VF_TRY(err, pt_tensor_workspace_alloc(pt->gw_cl_tensors, &w->gw_cl, err));
   return VF_OK;
 }
 
@@ -100,6 +102,7 @@ void pt_workspace_free(struct pt_mode_workspace *w) {
   if (w->drv != NULL) ode_driver_free(w->drv);
   if (w->drv_ex != NULL) ode_driver_free(w->drv_ex);
   pt_gw_record_free(&w->gw_record);
+  pt_tensor_workspace_free(w->gw_cl);
   free(w);
 }
 
@@ -823,6 +826,8 @@ static int solve_one(struct perturbations *pt, const struct background *ba, cons
       if (spt != NULL && spt->gw_source_smooth_from != NULL) tau_smooth = fmax(tau_smooth, spt->gw_source_smooth_from(ba, s));
     }
     if (pt_gw_solve(pt, ba, &w->gw_record, ia, ik, tau_smooth, hist, err) != VF_OK) return mode_error(w, tau_ini, tau_end, err);
+    if (ik < pt->gw_cl_n_k && pt_gw_cl_solve(pt, ba, th, &w->gw_record, w->gw_cl, ia, ik, err) != VF_OK)
+      return mode_error(w, tau_ini, tau_end, err);
   }
   return VF_OK;
 }

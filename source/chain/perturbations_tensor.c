@@ -13,7 +13,11 @@
  * (photons algebraic), radiation streaming (photons dropped), and from k tau =
  * ur_fluid_trigger_tau_over_tau_k on the neutrinos are dropped (ap.ufa_ur): their stress, ~ f_nu
  * (conf_H/k)^2 of k^2 h inside the horizon, changes the C_l by < 1e-4 there (test_tensors.c), and
- * the waves alone are two variables instead of ~30 to the end. */
+ * the waves alone are two variables instead of ~30 to the end.
+ *
+ * Driven (pt_tensor_sourced_solve, output = gw with gw_cl): the same system with a source S(tau) on the
+ * right of the wave equation and everything zero at the start, for the waves the scalar modes source
+ * (perturbations_gw.h): the species respond to the driven h' exactly as to a primordial one. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -51,6 +55,7 @@ struct pt_tensor_workspace {
   double *y, *dy, *ya, *atol, *y_out;
   int *is_active, *map, n_active;
   struct ode_driver *drv, *drv_ex;
+  const struct pt_tensor_drive *drive; /* NULL: a primordial wave */
 };
 
 int pt_tensor_workspace_alloc(const struct perturbations *pt, struct pt_tensor_workspace **out, vf_err *err) {
@@ -110,6 +115,11 @@ static int full_derivs(struct pt_tensor_workspace *w, double tau, const double *
   }
   dy[TS_GW] = y[TS_GW_PRIME];
   dy[TS_GW_PRIME] = -2. * m->bg.conf_H * y[TS_GW_PRIME] - m->k2 * y[TS_GW] + stress;
+  if (w->drive != NULL) {
+    double S;
+    VF_TRY(err, w->drive->source(w->drive->ctx, tau, &S, err));
+    dy[TS_GW_PRIME] += S;
+  }
   return VF_OK;
 }
 
@@ -166,32 +176,34 @@ static int before_free_streaming(const struct pt_mode *m, const struct pt_precis
   return m->tp.dkappa * m->tau * pr->radiation_streaming_trigger_tau_c_over_tau > 1.;
 }
 
-/* The sources at output time j of the piece (the state in w->y). */
-static void store_sources(struct pt_tensor_workspace *w, int ik, int it) {
+/* The sources T and P_s at source time it (the state in w->y). */
+static void tensor_sources(struct pt_tensor_workspace *w, int it, double *T, double *P_s) {
   const struct perturbations *pt = w->pt;
   struct pt_mode *m = &w->m;
   m->mt.gw = w->y[TS_GW];
   m->mt.gw_prime = w->y[TS_GW_PRIME];
   double P = photon_tensor_P(m, w->y + pt->offset[w->ba->index_g]), g = pt->src_g[it];
-  double *out = pt->sources + ((size_t)ik * pt->n_tau_src + it) * PT_N_SRC;
-  out[PT_SRC_T0] = -m->mt.gw_prime * pt->src_exp_m_kappa[it] + g * P;
-  out[PT_SRC_PHI_PLUS_PSI] = out[PT_SRC_T1] = 0;
-  out[PT_SRC_PI] = 2.44948974278317809820 * g * P;
+  *T = -m->mt.gw_prime * pt->src_exp_m_kappa[it] + g * P;
+  *P_s = 2.44948974278317809820 * g * P;
 }
 
-int pt_tensor_mode_solve(struct perturbations *pt, const struct background *ba, const struct thermodynamics *th,
-                         struct pt_tensor_workspace *w, int ik, vf_err *err) {
+/* Mode k from its start (the later of the tensor modes' start and drive->tau_start when driven) to the
+ * end; the sources at source time it go to out[it * stride] (T) and out[it * stride + i_P] (P_s). */
+static int solve(const struct perturbations *pt, const struct background *ba, const struct thermodynamics *th,
+                 struct pt_tensor_workspace *w, double k, const struct pt_tensor_drive *drive, double *out, int stride,
+                 int i_P, vf_err *err) {
   const struct pt_precision *pr = &pt->pr;
   struct pt_mode *m = &w->m;
   w->pt = pt;
   w->ba = ba;
   w->hint = 0;
   w->tau_set = NAN;
+  w->drive = drive;
   memset(m, 0, sizeof *m);
   m->ba = ba;
   m->th = th;
   m->pr = pr;
-  m->k = pt->k[ik];
+  m->k = k;
   m->k2 = m->k * m->k;
   m->cos_gamma = 1;
   for (int s = 0; s < ba->n_species; s++) m->offset[s] = pt->offset[s];
@@ -202,6 +214,7 @@ int pt_tensor_mode_solve(struct perturbations *pt, const struct background *ba, 
            "perturbations_a_min_table = %.1e", m->k, tau_table, pr->a_min_table / 10.);
   double tau_ini, tau_tca_off, tau_fs;
   VF_TRY(err, find_switch(w, early_enough, tau_table, pt->tau_switch_hi, &tau_ini, err));
+  if (drive != NULL) tau_ini = fmax(tau_ini, drive->tau_start);
   VF_TRY(err, set_time(w, tau_ini, err));
   tau_tca_off = tau_ini;
   if (tightly_coupled(m, pr)) VF_TRY(err, find_switch(w, tightly_coupled, tau_ini, pt->tau_switch_hi, &tau_tca_off, err));
@@ -233,11 +246,13 @@ int pt_tensor_mode_solve(struct perturbations *pt, const struct background *ba, 
   }
   const double h_ini = 1. / 2.44948974278317809820, x = m->k * tau_ini, c = -(1. - 4. / 15. * rho_fs / rho_r) / 6.;
   memset(w->y, 0, (size_t)pt->n_y * sizeof(double));
-  w->y[TS_GW] = h_ini * (1. + c * x * x);
-  w->y[TS_GW_PRIME] = 2. * c * h_ini * m->k * x;
-  for (int s = 0; s < ba->n_species; s++)
-    if (pt->offset[s] >= 0 && ba->type[s]->pt->tensor_initial != NULL)
-      ba->type[s]->pt->tensor_initial(m, s, c * x * x * h_ini, w->y + pt->offset[s]);
+  if (drive == NULL) { /* driven: everything starts at zero */
+    w->y[TS_GW] = h_ini * (1. + c * x * x);
+    w->y[TS_GW_PRIME] = 2. * c * h_ini * m->k * x;
+    for (int s = 0; s < ba->n_species; s++)
+      if (pt->offset[s] >= 0 && ba->type[s]->pt->tensor_initial != NULL)
+        ba->type[s]->pt->tensor_initial(m, s, c * x * x * h_ini, w->y + pt->offset[s]);
+  }
   struct ode_options opt = ode_default_options();
   opt.rtol = pr->tol;
   opt.newton_tol = pr->tol_newton;
@@ -260,8 +275,10 @@ int pt_tensor_mode_solve(struct perturbations *pt, const struct background *ba, 
      * (P, of order h'/kappa') are reached through the relative tolerance on h' */
     for (int i = 0; i < w->n_active; i++) {
       w->ya[i] = w->y[w->map[i]];
-      w->atol[i] = pr->tol * pr->tol_perturbations_abs_over_rel / 2.44948974278317809820;
+      w->atol[i] = pr->tol * pr->tol_perturbations_abs_over_rel * (drive != NULL ? drive->size : 1. / 2.44948974278317809820);
     }
+    for (; iz < pt->n_out && pt->tau_out[iz] < t_a; iz++) /* driven, before its start: no wave yet */
+      if (pt->out_index[iz] < 0) out[(size_t)(-1 - pt->out_index[iz]) * stride] = out[(size_t)(-1 - pt->out_index[iz]) * stride + i_P] = 0;
     int iz0 = iz;
     while (iz < pt->n_out && pt->tau_out[iz] <= t_b) iz++;
     /* stiff only while the photons scatter and are integrated */
@@ -278,9 +295,24 @@ int pt_tensor_mode_solve(struct perturbations *pt, const struct background *ba, 
       const double *yo = w->y_out + (size_t)(j - iz0) * w->n_active;
       for (int i = 0; i < w->n_active; i++) w->y[w->map[i]] = yo[i];
       VF_TRY(err, set_time(w, pt->tau_out[j], err));
-      store_sources(w, ik, -1 - pt->out_index[j]);
+      const int it = -1 - pt->out_index[j];
+      if (it < 0) continue;
+      tensor_sources(w, it, out + (size_t)it * stride, out + (size_t)it * stride + i_P);
     }
     for (int i = 0; i < w->n_active; i++) w->y[w->map[i]] = w->ya[i];
   }
   return VF_OK;
+}
+
+int pt_tensor_mode_solve(struct perturbations *pt, const struct background *ba, const struct thermodynamics *th,
+                         struct pt_tensor_workspace *w, int ik, vf_err *err) {
+  double *out = pt->sources + (size_t)ik * pt->n_tau_src * PT_N_SRC;
+  for (int it = 0; it < pt->n_tau_src; it++) out[it * PT_N_SRC + PT_SRC_PHI_PLUS_PSI] = out[it * PT_N_SRC + PT_SRC_T1] = 0;
+  return solve(pt, ba, th, w, pt->k[ik], NULL, out + PT_SRC_T0, PT_N_SRC, PT_SRC_PI - PT_SRC_T0, err);
+}
+
+int pt_tensor_sourced_solve(const struct perturbations *pt, const struct background *ba, const struct thermodynamics *th,
+                            struct pt_tensor_workspace *w, double k, const struct pt_tensor_drive *drive, double *out,
+                            vf_err *err) {
+  return solve(pt, ba, th, w, k, drive, out, 2, 1, err);
 }

@@ -47,6 +47,36 @@ static double direction_average(const double *x, const double *b, int n) {
   return sum / (3. * m);
 }
 
+int spectra_gw_direction_weights(const struct perturbations *pt, double *w, vf_err *err) {
+  int nodes[PT_MAX_ANGLES], n_nodes = 0;
+  for (int ia = 0; ia < pt->n_angles; ia++) {
+    w[ia] = 0;
+    if (sin(pt->gamma_k[ia]) > 1e-6) nodes[n_nodes++] = ia;
+  }
+  VF_CHECK(err, n_nodes > 0, "the sourced waves' isotropic part: no angle gamma_k with sin(gamma_k) > 0: add pi/2 to gamma_k");
+  for (int i = 0; i < n_nodes; i++)
+    for (int j = i + 1; j < n_nodes; j++) {
+      double ci = cos(pt->gamma_k[nodes[i]]), cj = cos(pt->gamma_k[nodes[j]]);
+      if (cj * cj < ci * ci) {
+        int t = nodes[i];
+        nodes[i] = nodes[j];
+        nodes[j] = t;
+      }
+    }
+  /* the average is linear in the nodes' values: node i's weight is the average of the i-th unit vector */
+  double x[PT_MAX_ANGLES], b[PT_MAX_ANGLES];
+  for (int i = 0; i < n_nodes; i++) {
+    double c = cos(pt->gamma_k[nodes[i]]);
+    x[i] = c * c;
+  }
+  for (int i = 0; i < n_nodes; i++) {
+    for (int j = 0; j < n_nodes; j++) b[j] = i == j;
+    double s2 = 1. - x[i];
+    w[nodes[i]] = direction_average(x, b, n_nodes) / (s2 * s2);
+  }
+  return VF_OK;
+}
+
 int spectra_gw_init(struct gw_spectrum *gw, const struct perturbations *pt, const struct background *ba,
                     const struct primordial *pm, vf_err *err) {
   memset(gw, 0, sizeof *gw);

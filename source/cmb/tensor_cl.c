@@ -36,12 +36,12 @@ static int l_list(const struct transfer_precision *pr, int l_max, int **l, int *
 /* The q grid of the harmonic integral: from the first mode, ratio 1 + q_logstep until that step
  * exceeds q_linstep 2 pi / tau_0, then uniform, to the last mode (Delta_l(q) oscillates with period
  * 2 pi / (tau_0 - tau_*)). */
-static int q_list(const struct transfer_precision *pr, const struct perturbations *pt, double **q, int *n_q,
-                  vf_err *err) {
-  const double q_end = pt->k[pt->n_k - 1], dq = pr->q_linstep * 2. * VF_PI / pt->tau_0;
+static int q_list(const struct transfer_precision *pr, const struct perturbations *pt, double q_first, double q_end,
+                  double **q, int *n_q, vf_err *err) {
+  const double dq = pr->q_linstep * 2. * VF_PI / pt->tau_0;
   for (int pass = 0; pass < 2; pass++) {
     int n = 0;
-    for (double v = pt->k[0];; n++) {
+    for (double v = q_first;; n++) {
       if (pass == 1) (*q)[n] = fmin(v, q_end);
       if (v >= q_end * (1. - 1e-12)) break;
       v = fmin(v * (1. + pr->q_logstep), v + dq);
@@ -54,11 +54,11 @@ static int q_list(const struct transfer_precision *pr, const struct perturbation
 
 /* What every q shares: the modes' T and P sources ([ik][it][2]) and their splines in k. */
 struct los_shared {
-  const struct perturbations *pt;
+  const struct perturbations *pt; /* the source times */
   const struct bessel_table *bt;
   const int *l;
-  int n_l, n_q;
-  const double *q, *src, *d2k;
+  int n_l, n_q, n_k;
+  const double *q, *k, *src, *d2k;
 };
 
 /* Per q (each thread its own): the source times kept, T and P there times their trapezoid weights;
@@ -89,8 +89,8 @@ static int thin_times(const struct los_shared *ls, int iq, struct los_q *lq, int
   }
   lq->n = n;
   int ik;
-  VF_TRY(err, spline_find(pt->k, pt->n_k, q, &ik, hint, err));
-  const double hk = pt->k[ik + 1] - pt->k[ik], b = (q - pt->k[ik]) / hk, a = 1. - b;
+  VF_TRY(err, spline_find(ls->k, ls->n_k, q, &ik, hint, err));
+  const double hk = ls->k[ik + 1] - ls->k[ik], b = (q - ls->k[ik]) / hk, a = 1. - b;
   const double ca = (a * a * a - a) * hk * hk / 6., cb = (b * b * b - b) * hk * hk / 6.;
   const double *y0 = ls->src + (size_t)ik * 2 * n_tau, *y1 = y0 + 2 * n_tau;
   const double *m0 = ls->d2k + (size_t)ik * 2 * n_tau, *m1 = m0 + 2 * n_tau;
@@ -189,16 +189,24 @@ static int spline_every_l(const int *l, const double *v, int n, int l_max, doubl
 /* scratch: q, the packed sources, their splines in k, delta, l(l+1) C_l at the sampled l */
 enum { SC_Q, SC_SRC, SC_D2K, SC_DELTA, SC_V, SC_N };
 
+/* The modes' sources: k (n_k), T and P_s packed [ik][it][2] (NULL: the primordial modes' pt->sources), the
+ * spectrum they are per unit of (sourced: P_R / 3, see gw_cl.h). */
+struct modes_in {
+  const double *k, *src;
+  int n_k, sourced;
+};
+
 static int compute(struct tensor_cl *tc, const struct transfer_precision *trp, const struct perturbations *pt,
-                   const struct primordial *pm, int **l, double **sc, struct bessel_table *bt, vf_err *err) {
-  VF_CHECK(err, pt->tensor && pt->n_tau_src > 3 && pt->n_k > 3, "tensor_cl: no tensor sources");
+                   const struct modes_in *in, const struct primordial *pm, int **l, double **sc, struct bessel_table *bt,
+                   vf_err *err) {
+  VF_CHECK(err, pt->tensor && pt->n_tau_src > 3 && in->n_k > 3, "tensor_cl: no tensor sources");
   tc->l_max = pt->l_max_tensors;
   tc->has_t = (pt->output & PT_OUT_TCL) != 0;
   tc->has_p = (pt->output & PT_OUT_PCL) != 0;
   int n_l, n_q;
   VF_TRY(err, l_list(trp, tc->l_max, l, &n_l, err));
-  VF_TRY(err, q_list(trp, pt, &sc[SC_Q], &n_q, err));
-  const int n_k = pt->n_k, n_tau = pt->n_tau_src;
+  const int n_k = in->n_k, n_tau = pt->n_tau_src;
+  VF_TRY(err, q_list(trp, pt, in->k[0], fmin(in->k[n_k - 1], perturbations_k_max_tp(pt)), &sc[SC_Q], &n_q, err));
   const double *q = sc[SC_Q];
   VF_TRY(err, bessel_table_init(bt, *l, n_l, q[n_q - 1] * pt->tau_0 * 1.001 + 1., trp->bessel_x_step,
                                 trp->bessel_j_cut, err));
@@ -208,11 +216,11 @@ static int compute(struct tensor_cl *tc, const struct transfer_precision *trp, c
   VF_ALLOC(err, sc[SC_V], 4 * n_l);
   double *src = sc[SC_SRC], *delta = sc[SC_DELTA], *v = sc[SC_V];
   for (size_t i = 0; i < (size_t)n_k * n_tau; i++) {
-    src[2 * i] = pt->sources[i * PT_N_SRC + PT_SRC_T0];
-    src[2 * i + 1] = pt->sources[i * PT_N_SRC + PT_SRC_PI];
+    src[2 * i] = in->src != NULL ? in->src[2 * i] : pt->sources[i * PT_N_SRC + PT_SRC_T0];
+    src[2 * i + 1] = in->src != NULL ? in->src[2 * i + 1] : pt->sources[i * PT_N_SRC + PT_SRC_PI];
   }
-  VF_TRY(err, spline_init(pt->k, src, n_k, 2 * n_tau, SPLINE_NOT_A_KNOT, sc[SC_D2K], err));
-  const struct los_shared ls = {pt, bt, *l, n_l, n_q, q, src, sc[SC_D2K]};
+  VF_TRY(err, spline_init(in->k, src, n_k, 2 * n_tau, SPLINE_NOT_A_KNOT, sc[SC_D2K], err));
+  const struct los_shared ls = {pt, bt, *l, n_l, n_q, n_k, q, in->k, src, sc[SC_D2K]};
   int failed = 0;
   char reason[512] = "no memory";
 #pragma omp parallel
@@ -254,7 +262,8 @@ static int compute(struct tensor_cl *tc, const struct transfer_precision *trp, c
       double sum = 0;
       for (int iq = 0; iq < n_q; iq++) {
         double lo = iq > 0 ? q[iq] - q[iq - 1] : 0, hi = iq < n_q - 1 ? q[iq + 1] - q[iq] : 0;
-        sum += 0.5 * (lo + hi) / q[iq] * primordial_tensor_spectrum(pm, q[iq]) * dx[iq] * dy[iq];
+        const double P = in->sourced ? primordial_spectrum(pm, q[iq]) / 3. : primordial_tensor_spectrum(pm, q[iq]);
+        sum += 0.5 * (lo + hi) / q[iq] * P * dx[iq] * dy[iq];
       }
       v[p * n_l + il] = 4. * VF_PI * sum * (*l)[il] * ((*l)[il] + 1.);
     }
@@ -263,14 +272,14 @@ static int compute(struct tensor_cl *tc, const struct transfer_precision *trp, c
   return VF_OK;
 }
 
-int tensor_cl_init(struct tensor_cl *tc, const struct transfer_precision *trp, const struct perturbations *pt,
-                   const struct primordial *pm, vf_err *err) {
+static int init(struct tensor_cl *tc, const struct transfer_precision *trp, const struct perturbations *pt,
+                const struct modes_in *in, const struct primordial *pm, vf_err *err) {
   memset(tc, 0, sizeof *tc);
   int *l = NULL;
   double *scratch[SC_N] = {NULL};
   struct bessel_table bt;
   memset(&bt, 0, sizeof bt);
-  int status = compute(tc, trp, pt, pm, &l, scratch, &bt, err);
+  int status = compute(tc, trp, pt, in, pm, &l, scratch, &bt, err);
   free(l);
   for (int i = 0; i < SC_N; i++) free(scratch[i]);
   bessel_table_free(&bt);
@@ -279,6 +288,18 @@ int tensor_cl_init(struct tensor_cl *tc, const struct transfer_precision *trp, c
     vf_err_push(err, __FILE__, __LINE__, __func__);
   }
   return status;
+}
+
+int tensor_cl_init(struct tensor_cl *tc, const struct transfer_precision *trp, const struct perturbations *pt,
+                   const struct primordial *pm, vf_err *err) {
+  const struct modes_in in = {pt->k, NULL, pt->n_k, 0};
+  return init(tc, trp, pt, &in, pm, err);
+}
+
+int tensor_cl_sourced_init(struct tensor_cl *tc, const struct transfer_precision *trp, const struct perturbations *pt,
+                           const double *k, int n_k, const double *src, const struct primordial *pm, vf_err *err) {
+  const struct modes_in in = {k, src, n_k, 1};
+  return init(tc, trp, pt, &in, pm, err);
 }
 
 void tensor_cl_free(struct tensor_cl *tc) {

@@ -97,6 +97,12 @@ static void tensors_read(struct cosmology *c, struct ini *ini) {
     const char *keys[3] = {pm->given_r ? "r" : NULL, pm->given_n_t ? "n_t" : NULL, pm->given_alpha_t ? "alpha_t" : NULL};
     for (int i = 0; i < 3; i++)
       if (keys[i] != NULL) ini_note(ini, "%s has no effect without t in 'modes'", ini_where(ini, keys[i], where, sizeof where));
+    if (c->pt.gw_cl) { /* the sourced waves' C_l use the tensor modes' layout and source times, not their modes */
+      ini_note(ini, "%s: without t in 'modes' the sourced waves' C_l are written to cl_gw.dat only, not added to cl.dat",
+               ini_where(ini, "gw_cl", where, sizeof where));
+      c->pt_t = c->pt;
+      c->pt_t.tensor = c->pt_t.tensor_layout_only = 1;
+    }
     return;
   }
   /* the waves do not depend on gamma_k: a tensor-only run has one spectrum, no per-angle ones */
@@ -166,6 +172,12 @@ static int add_tensors_to_angles(struct cosmology *c, vf_err *err) {
   VF_TRY(err, tensor_cl_init(&c->tc, &c->tr.pr, &c->pt_t, &c->pm, err));
   VF_TRY(err, tensor_cl_add(&c->tc, &c->hr, err));
   for (int ia = 0; ia < c->cla.n_angles; ia++) VF_TRY(err, tensor_cl_add(&c->tc, &c->cla.hr[ia], err));
+  /* the sourced waves' (gw_cl), angle by angle: cl_angles' angles are the modes' */
+  if (c->gwc.n_angles > 0) {
+    VF_CHECK(err, c->gwc.n_angles == c->cla.n_angles, "gw_cl: %d angles, the C_l have %d", c->gwc.n_angles, c->cla.n_angles);
+    VF_TRY(err, tensor_cl_add(&c->gwc.iso, &c->hr, err));
+    for (int ia = 0; ia < c->cla.n_angles; ia++) VF_TRY(err, tensor_cl_add(&c->gwc.angle[ia], &c->cla.hr[ia], err));
+  }
   if (!c->co.lensing) return VF_OK;
   lensing_free(&c->le);
   VF_TRY(err, cl_lens(&c->co, &c->hr, c->pt.l_max_cl, &c->le, err));
@@ -186,9 +198,11 @@ int cosmology_compute(struct cosmology *c, vf_err *err) {
   c->stage = STAGE_PERTURBATIONS; /* a failed init leaves nothing to free */
   const struct perturbations pt_template = c->pt; /* the input as init gets it (epoch_derivative) */
   c->pt.gw = (c->pt.output & PT_OUT_GW) != 0;      /* the main run's modes only */
-  VF_TRY(err, perturbations_init(&c->pt, &c->ba, &c->th, err));
   const int tensor_cl = c->pt.has_tensors && (c->pt.output & (PT_OUT_TCL | PT_OUT_PCL));
-  if (tensor_cl) VF_TRY(err, perturbations_init(&c->pt_t, &c->ba, &c->th, err));
+  /* gw_cl: the scalar modes drive tensor modes on the tensor instance's layout and times, so it comes first */
+  if (tensor_cl || c->pt.gw_cl) VF_TRY(err, perturbations_init(&c->pt_t, &c->ba, &c->th, err));
+  if (c->pt.gw_cl) c->pt.gw_cl_tensors = &c->pt_t;
+  VF_TRY(err, perturbations_init(&c->pt, &c->ba, &c->th, err));
   VF_TRY(err, primordial_init(&c->pm, err));
   c->stage = STAGE_PRIMORDIAL;
   if (c->op.primordial_verbose >= 1)
@@ -223,6 +237,7 @@ int cosmology_compute(struct cosmology *c, vf_err *err) {
       c->stage = STAGE_LENSING; /* cosmology_free releases what cl_angles_compute made, even on failure */
       VF_TRY(err, cl_angles_compute(&c->cla, &c->ba, &c->th, &c->pt, &c->am.pt_input, &c->pm, &tr_settings,
                                     &hr_settings, &c->co, &c->hr, &c->le, err));
+      VF_TRY(err, gw_cl_init(&c->gwc, &c->tr.pr, &c->pt, &c->pt_t, &c->pm, err));
       if (tensor_cl) VF_TRY(err, add_tensors_to_angles(c, err));
     } else {
       c->stage = STAGE_TRANSFER;
@@ -429,6 +444,10 @@ static int write_gw(const struct cosmology *c, const char *path, vf_err *err) {
   return spectra_gw_write(&c->gw, path, c->op.headers, err);
 }
 
+static int write_gw_cl(const struct cosmology *c, const char *path, vf_err *err) {
+  return gw_cl_write(&c->gwc, path, c->op.headers, err);
+}
+
 static int write_all(struct cosmology *c, vf_err *err) {
   if (c->op.write_parameters) VF_TRY(err, write_file(c, "parameters.ini", write_parameters, err));
   VF_CHECK(err, c->stage == STAGE_DONE, "cosmology_write: nothing computed");
@@ -446,6 +465,7 @@ static int write_all(struct cosmology *c, vf_err *err) {
   if (c->pt.output & PT_OUT_CL)
     VF_TRY(err, cl_write(&c->co, &c->hr, &c->le, c->ba.T_cmb, c->op.root, "", c->op.headers, c->op.verbose, err));
   if (c->cla.active) VF_TRY(err, cl_angles_write(&c->cla, &c->co, c->ba.T_cmb, c->op.root, c->op.headers, c->op.verbose, err));
+  if (c->gwc.n_angles > 0) VF_TRY(err, write_file(c, "cl_gw.dat", write_gw_cl, err));
   return VF_OK;
 }
 
@@ -457,6 +477,7 @@ void cosmology_free(struct cosmology *c) {
   if (c->stage >= STAGE_HARMONIC) {
     harmonic_free(&c->hr);
     tensor_cl_free(&c->tc);
+    gw_cl_free(&c->gwc);
   }
   if (c->stage >= STAGE_TRANSFER) transfer_free(&c->tr);
   if (c->stage >= STAGE_VELOCITIES) velocities_free(&c->vel);
