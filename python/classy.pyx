@@ -769,6 +769,30 @@ cdef class Class:
                 "gamma_k": np.array([self.c.gw.gamma_k[i] for i in range(na)]),
                 "note": note.decode()}
 
+    def gw_cl(self, lmax=-1, gamma_k=None):
+        """The sourced gravitational waves' unlensed C_l (gw_cl = yes; doc/vfdm-gravitational-waves.md): a dict
+        of numpy arrays indexed by l from 0, 'ell' and those of tt, ee, te, bb computed (as raw_cl), the
+        isotropic part, or with gamma_k (radians, one of the run's angles) that angle's. With t in 'modes' they
+        are also in raw_cl's totals."""
+        self._check()
+        if self.c.gwc.n_angles == 0:
+            raise CosmoSevereError("gw_cl: the sourced waves' C_l were not asked for (gw_cl = yes, with gw and tCl or pCl in 'output')")
+        cdef const C.tensor_cl *tc = &self.c.gwc.iso
+        cdef int ia
+        if gamma_k is not None:
+            ia = self._angle(gamma_k)
+            tc = &self.c.gwc.angle[ia]
+        cdef int top = tc.l_max if lmax < 0 else lmax
+        if top > tc.l_max or top < 2:
+            raise CosmoSevereError("gw_cl: lmax = %d outside [2, %d] (l_max_tensors)" % (top, tc.l_max))
+        cdef int i, l
+        names = ("tt", "ee", "te", "bb")
+        out = {"ell": np.arange(top + 1)}
+        for i in range(4):
+            if tc.cl[i] != NULL:
+                out[names[i]] = np.array([tc.cl[i][l] if l >= 2 else 0. for l in range(top + 1)])
+        return out
+
     def pk_lin(self, k, z, gamma_k=None):
         """The linear P(k, gamma_k, z) in Mpc^3, whatever 'non_linear' is."""
         return self._pk_grid(k, z, gamma_k, 0, 0)

@@ -204,9 +204,22 @@ cdef extern from "spectra_gw.h":
         double k_oscillating
     void spectra_gw_note(const gw_spectrum *gw, char *buf, size_t size)
 
+cdef extern from "tensor_cl.h":
+    struct tensor_cl:
+        int l_max
+        double *cl[7]
+
+cdef extern from "gw_cl.h":
+    struct gw_cl:
+        int n_angles
+        double gamma_k[64]
+        tensor_cl angle[64]
+        tensor_cl iso
+
 cdef extern from "cosmology.h":
     struct cosmology:
         gw_spectrum gw
+        gw_cl gwc
         epoch_derivative ed
         cl_angles cla
         cl_options co

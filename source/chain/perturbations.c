@@ -205,12 +205,12 @@ static int read_output(struct perturbations *pt, struct ini *ini, vf_err *err) {
   VF_TRY(err, ini_get_int(ini, "l_max_tensors", &pt->l_max_tensors, &found, err));
   VF_CHECK(err, pt->l_max_tensors >= 2 && pt->l_max_tensors <= PT_L_MAX_CL, "%s: %d must be in [2, %d]",
            ini_where(ini, "l_max_tensors", where, sizeof where), pt->l_max_tensors, PT_L_MAX_CL);
-  if (found && !pt->has_tensors)
-    ini_note(ini, "%s has no effect without t in 'modes'", ini_where(ini, "l_max_tensors", where, sizeof where));
   pt->gw_cl = 0;
   VF_TRY(err, ini_get_bool(ini, "gw_cl", &pt->gw_cl, NULL, err));
   VF_CHECK(err, !pt->gw_cl || ((pt->output & PT_OUT_GW) && (pt->output & (PT_OUT_TCL | PT_OUT_PCL))),
            "%s: the sourced waves' C_l need gw and tCl or pCl in 'output'", ini_where(ini, "gw_cl", where, sizeof where));
+  if (found && !pt->has_tensors && !pt->gw_cl)
+    ini_note(ini, "%s has no effect without t in 'modes' (or gw_cl)", ini_where(ini, "l_max_tensors", where, sizeof where));
   return VF_OK;
 }
 
@@ -780,18 +780,18 @@ static void progress_end(struct progress *pg) {
   if (pg->shown) fprintf(stderr, "\r%50s\r", "");
 }
 
-/* gw_cl: the modes up to the first at or beyond the tensor C_l's k_max (their sources are splined in k onto
- * its q grid), and their source table */
+/* gw_cl: the modes up to the first at or beyond the tensor modes' last (their sources are splined in k onto
+ * the tensor C_l's q grid, which ends there), and their source table */
 static int gw_cl_alloc(struct perturbations *pt, vf_err *err) {
   const struct perturbations *pt_t = pt->gw_cl_tensors;
   VF_CHECK(err, pt_t != NULL && pt_t->tensor && pt_t->n_tau_src > 3,
            "gw_cl: the perturbations have no initialised tensor instance (the driver's)");
-  const double k_max = perturbations_k_max_tp(pt_t);
+  const double k_max = pt_t->k[pt_t->n_k - 1]; /* the tensor C_l's q grid ends there */
   int n = 0;
   while (n < pt->n_k && pt->k[n] < k_max * (1. - 1e-12)) n++;
   pt->gw_cl_n_k = n < pt->n_k ? n + 1 : n;
   VF_CHECK(err, pt->gw_cl_n_k >= 4 && pt->k[pt->gw_cl_n_k - 1] >= k_max * (1. - 1e-9),
-           "gw_cl: the scalar modes reach k = %g 1/Mpc, short of the tensor C_l's %g (l_max_tensors = %d): raise "
+           "gw_cl: the scalar modes reach k = %g 1/Mpc, short of the tensor modes' %g (l_max_tensors = %d): raise "
            "l_max_scalars or lower l_max_tensors", pt->k[pt->n_k - 1], k_max, pt->l_max_tensors);
   VF_ALLOC(err, pt->gw_cl_sources, (size_t)pt->n_angles * pt->gw_cl_n_k * pt_t->n_tau_src * 2);
   return VF_OK;

@@ -206,7 +206,8 @@ static int compute(struct tensor_cl *tc, const struct transfer_precision *trp, c
   int n_l, n_q;
   VF_TRY(err, l_list(trp, tc->l_max, l, &n_l, err));
   const int n_k = in->n_k, n_tau = pt->n_tau_src;
-  VF_TRY(err, q_list(trp, pt, in->k[0], fmin(in->k[n_k - 1], perturbations_k_max_tp(pt)), &sc[SC_Q], &n_q, err));
+  /* to the tensor instance's last mode, as the primordial waves' (the driven modes' k reach it) */
+  VF_TRY(err, q_list(trp, pt, in->k[0], pt->k[pt->n_k - 1], &sc[SC_Q], &n_q, err));
   const double *q = sc[SC_Q];
   VF_TRY(err, bessel_table_init(bt, *l, n_l, q[n_q - 1] * pt->tau_0 * 1.001 + 1., trp->bessel_x_step,
                                 trp->bessel_j_cut, err));
