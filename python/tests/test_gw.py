@@ -41,3 +41,39 @@ def test_without_gw():
     c.compute()
     with pytest.raises(CosmoSevereError):
         c.gw()
+
+
+VF_CL = dict(VF, output="tCl, pCl, gw", gw_cl="yes", gamma_k="1.5707963267948966, 0", l_max_scalars=400,
+             l_max_tensors=200, cl_anisotropy="no", modes="s, t", r=0.01)
+
+
+def test_gw_cl_against_the_file(class_bin, tmp_path):
+    """Class.gw_cl() holds cl_gw.dat's columns (l(l+1)C_l/2pi there), per angle and isotropic; gamma_k = 0 sources
+    nothing; with t in modes raw_cl's BB is the primordial tensors' plus the sourced."""
+    text = "".join("%s = %s\n" % kv for kv in VF_CL.items()) + "root = %s/run_\n" % tmp_path
+    status, _, err, _ = run_class(text, tmp_path)
+    assert status == 0, err
+    f = read_class_file(str(tmp_path / "run_cl_gw.dat"))
+    c = Class()
+    c.set(VF_CL)
+    c.compute()
+    iso, g0, g1 = c.gw_cl(), c.gw_cl(gamma_k=np.pi / 2), c.gw_cl(gamma_k=0.)
+    ell = iso["ell"]
+    assert ell[-1] == 200 and set(iso) == {"ell", "tt", "ee", "te", "bb"}
+    fac = ell[2:] * (ell[2:] + 1) / (2 * np.pi)
+    for x in ("tt", "ee", "te", "bb"):
+        X = x.upper()
+        assert np.allclose(fac * iso[x][2:], f[X + "_gw"], rtol=1e-9, atol=0)
+        assert np.allclose(fac * g0[x][2:], f[X + "_gw_g0"], rtol=1e-9, atol=0)
+        assert np.all(g1[x] == 0)
+        assert np.allclose(iso[x], 8 / 15 * g0[x], rtol=1e-12, atol=0)
+    assert np.all(iso["bb"][2:] > 0)
+    # the totals: raw_cl's BB (no scalar part unlensed) against a run without the sourced spectra
+    c2 = Class()
+    c2.set(dict(VF_CL, gw_cl="no"))
+    c2.compute()
+    bb, bb_t = c.raw_cl(200)["bb"], c2.raw_cl(200)["bb"]
+    assert np.allclose(bb[2:], bb_t[2:] + iso["bb"][2:], rtol=1e-14, atol=0)
+    assert np.all(iso["bb"][2:] < 1e-6 * bb_t[2:])  # 1e-18 eV, Omega_vf = 0.01: far below r = 0.01
+    with pytest.raises(CosmoSevereError):
+        c2.gw_cl()
