@@ -1,6 +1,6 @@
 """The sourced gravitational waves (output = gw, include/chain/spectra_gw.h) from classy: Class.gw() holds the
 numbers of ./class's gw.dat, h_c and f follow from Omega_GW and k, one angle's isotropic part is 8/15 of it (the
-direction average of sin^4 gamma_k), and a run without gw says so."""
+direction average of sin^4 gamma_k), and a run without gw says so; Class.gw_cl() (gw_cl = yes) holds cl_gw.dat's."""
 import numpy as np
 import pytest
 
@@ -48,10 +48,7 @@ VF_CL = dict(VF, output="tCl, pCl, gw", gw_cl="yes", gamma_k="1.5707963267948966
 def test_gw_cl_against_the_file(class_bin, tmp_path):
     """Class.gw_cl() holds cl_gw.dat's columns (l(l+1)C_l/2pi there), per angle and isotropic; gamma_k = 0 sources
     nothing; with t in modes raw_cl's BB is the primordial tensors' plus the sourced."""
-    text = "".join("%s = %s\n" % kv for kv in VF_CL.items()) + "root = %s/run_\n" % tmp_path
-    status, _, err, _ = run_class(text, tmp_path)
-    assert status == 0, err
-    f = read_class_file(str(tmp_path / "run_cl_gw.dat"))
+    f = read_class_file(run_class_params(VF_CL, tmp_path) + "cl_gw.dat")
     c = Class()
     c.set(VF_CL)
     c.compute()
