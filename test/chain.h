@@ -99,4 +99,20 @@ static inline double history_at(const struct pt_history *h, const char *name, do
   return NAN;
 }
 
+/* The index of the species `name` in r's background, -1 if absent */
+static inline int chain_species_index(const struct cosmology *r, const char *name) {
+  for (int is = 0; is < r->ba.n_species; is++)
+    if (strcmp(r->ba.type[is]->name, name) == 0) return is;
+  return -1;
+}
+
+/* The vector field's sigma_A / conf_H at a; NAN without a field */
+static inline double chain_vf_shear_over_H(const struct cosmology *r, double a) {
+  struct bg_point pt;
+  vf_err err;
+  int is = chain_species_index(r, "vf");
+  if (is < 0 || background_at_loga(&r->ba, log(a), &pt, &err) != VF_OK) return NAN;
+  return r->ba.type[is]->metric_shear(r->ba.data[is], &r->ba, &pt, pt.var + r->ba.var_offset[is]) / pt.conf_H;
+}
+
 #endif

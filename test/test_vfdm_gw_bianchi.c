@@ -44,26 +44,9 @@ static int run(const char *extra, struct cosmology *c) {
   return status == VF_OK;
 }
 
-static int col(const struct pt_history *h, const char *name) {
-  for (int c = 0; c < h->n_col; c++)
-    if (strcmp(h->col_name[c], name) == 0) return c;
-  return -1;
-}
-
-static int vf_index(const struct cosmology *c) {
-  for (int i = 0; i < c->ba.n_species; i++)
-    if (strcmp(c->ba.type[i]->name, "vf") == 0) return i;
-  return -1;
-}
-
 /* |sigma_A / conf_H| at a (0 without a field) */
 static double shear_over_H(const struct cosmology *c, double a) {
-  int is = vf_index(c);
-  if (is < 0) return 0;
-  struct bg_point p;
-  vf_err err;
-  if (background_at_loga(&c->ba, log(a), &p, &err) != VF_OK) return NAN;
-  return fabs(c->ba.type[is]->metric_shear(c->ba.data[is], &c->ba, &p, p.var + c->ba.var_offset[is]) / p.conf_H);
+  return chain_species_index(c, "vf") < 0 ? 0 : fabs(chain_vf_shear_over_H(c, a));
 }
 
 struct worst {
@@ -78,8 +61,8 @@ static struct worst worst_of(const struct cosmology *c, double a_lo, double a_hi
   struct worst w = {0};
   for (int i = 0; i < c->pt.n_history; i++) {
     const struct pt_history *h = &c->pt.history[i];
-    int ca = col(h, "a"), r0 = col(h, "trace_residual"), s0 = col(h, "trace_scale"), r1 = col(h, "par_residual"),
-        s1 = col(h, "par_scale"), ap = col(h, "approx_on");
+    int ca = history_column(h, "a"), r0 = history_column(h, "trace_residual"), s0 = history_column(h, "trace_scale"), r1 = history_column(h, "par_residual"),
+        s1 = history_column(h, "par_scale"), ap = history_column(h, "approx_on");
     CHECK(ca >= 0 && r0 >= 0 && s0 >= 0 && r1 >= 0 && s1 >= 0 && ap >= 0, "history %d lacks the constraint columns", i);
     if (ca < 0 || r0 < 0 || s0 < 0 || r1 < 0 || s1 < 0 || ap < 0) continue;
     for (int j = 0; j < h->n_rows - (with_today ? 0 : 1); j++) {

@@ -48,21 +48,6 @@ static int run(const char *mass, const char *Omega_vf, const char *gammas, const
   return status == VF_OK;
 }
 
-static int vf_index(const struct cosmology *r) {
-  for (int i = 0; i < r->ba.n_species; i++)
-    if (strcmp(r->ba.type[i]->name, "vf") == 0) return i;
-  return -1;
-}
-
-/* sigma_A / conf_H at a */
-static double shear_over_H(const struct cosmology *r, double a) {
-  struct bg_point pt;
-  vf_err err;
-  int is = vf_index(r);
-  if (is < 0 || background_at_loga(&r->ba, log(a), &pt, &err) != VF_OK) return NAN;
-  return r->ba.type[is]->metric_shear(r->ba.data[is], &r->ba, &pt, pt.var + r->ba.var_offset[is]) / pt.conf_H;
-}
-
 static const char *const names[4] = {"TT", "EE", "TE", "BB"};
 
 static void second_method(void) {
@@ -94,7 +79,7 @@ int main(void) {
   int ok = run("1e-18", "0.01", "1.570796326795, 0", "", 0, &hi) & run("1e-18", "0.0025", "1.570796326795, 0", "", 0, &lo) &
            run("1e-24", "0.01", "1.570796326795, 0.785398163397", "modes = s, t\nr = 0.01\n", 0, &light);
   if (ok) {
-    const double ln_s = log(shear_over_H(&hi, 1e-5) / shear_over_H(&lo, 1e-5));
+    const double ln_s = log(chain_vf_shear_over_H(&hi, 1e-5) / chain_vf_shear_over_H(&lo, 1e-5));
     double worst = 0, ratio = 0;
     for (int c = 0; c < 4; c++) {
       double zero = 0;

@@ -52,21 +52,6 @@ static double column_at(const struct cosmology *r, int angle, const char *name, 
   return history_at(h, name, a, 0);
 }
 
-static int vf_index(const struct cosmology *r) {
-  for (int i = 0; i < r->ba.n_species; i++)
-    if (strcmp(r->ba.type[i]->name, "vf") == 0) return i;
-  return -1;
-}
-
-/* sigma_A / conf_H at a */
-static double shear_over_H(const struct cosmology *r, double a) {
-  struct bg_point pt;
-  vf_err err;
-  int is = vf_index(r);
-  if (is < 0 || background_at_loga(&r->ba, log(a), &pt, &err) != VF_OK) return NAN;
-  return r->ba.type[is]->metric_shear(r->ba.data[is], &r->ba, &pt, pt.var + r->ba.var_offset[is]) / pt.conf_H;
-}
-
 /* H / (sin^2 g (k tau)^2 eta_0) at a, its start's x = tau_s/tau, and Omega_A there */
 struct sample {
   double norm, x, Omega_A;
@@ -77,7 +62,7 @@ static int sample_at(const struct cosmology *r, int angle, double a, struct samp
   double Hp = column_at(r, angle, "H_plus_gw", a, NULL), phi = column_at(r, angle, "phi", a, NULL);
   struct bg_point pt;
   vf_err err;
-  int is = vf_index(r);
+  int is = chain_species_index(r, "vf");
   if (!isfinite(tau) || !isfinite(Hp) || is < 0 || background_at_loga(&r->ba, log(a), &pt, &err) != VF_OK) return 0;
   double Rnu = pt.rho_ur / (pt.rho_ur + pt.rho[r->ba.index_g]);
   double eta0 = phi * (15. + 4. * Rnu) / (10. * (1. + 0.4 * Rnu));
@@ -150,12 +135,12 @@ int main(void) {
     CHECK(fabs(dev[1]) < 0.2 * fabs(dev[0]) && fabs(dev[1]) < 0.03, "the neutrinos' damping outside the horizon: %g, %g",
           dev[0], dev[1]);
     /* 2 */
-    double sH = shear_over_H(&heavy_photons, a_heavy), want_heavy = -0.375 * sH;
+    double sH = chain_vf_shear_over_H(&heavy_photons, a_heavy), want_heavy = -0.375 * sH;
     printf("1e-18 eV (no neutrino response), a = %g, sigma_A/conf_H = %.4g: H / (sin^2 g (k tau)^2 eta_0) = %.5g, analytic -(3/8) sigma_A/conf_H "
            "= %.5g (ratio %.4f)\n", a_heavy, sH, sh.norm, want_heavy, sh.norm / want_heavy);
     CHECK_REL(sh.norm, want_heavy, 0.05, "heavy field: H against -(3/8) (sigma_A/conf_H) (k tau)^2 eta_0");
     /* 3: abundance; the heavy field against the light one at the same abundance */
-    double ln_shear = log(shear_over_H(&heavy, a) / shear_over_H(&heavy_low, a));
+    double ln_shear = log(chain_vf_shear_over_H(&heavy, a) / chain_vf_shear_over_H(&heavy_low, a));
     double slope = median_slope(&heavy, &heavy_low, 0, ln_shear);
     printf("1e-18 eV: d ln Omega_GW / d ln (sigma_A/conf_H) = %.4f (Omega_vf = 0.01 against 0.0025; median over %d modes)\n",
            slope, heavy.gw.n_k);
@@ -166,7 +151,7 @@ int main(void) {
       light_min = fmin(light_min, light.gw.omega[i]);
     }
     printf("1e-18 eV against 1e-26 eV (Omega_vf = 0.01): Omega_GW ratio at most %.3g over the modes; sigma_A/conf_H at "
-           "a = %g: %.3g against %.3g\n", worst, a, shear_over_H(&heavy, a), shear_over_H(&light, a));
+           "a = %g: %.3g against %.3g\n", worst, a, chain_vf_shear_over_H(&heavy, a), chain_vf_shear_over_H(&light, a));
     CHECK(worst < 1e-6 && light_min > 0, "the heavy field's waves vanish with its shear: ratio %g", worst);
     /* 4 */
     int zero = 1;

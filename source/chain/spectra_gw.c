@@ -53,7 +53,8 @@ int spectra_gw_direction_weights(const struct perturbations *pt, double *w, vf_e
     w[ia] = 0;
     if (sin(pt->gamma_k[ia]) > 1e-6) nodes[n_nodes++] = ia;
   }
-  VF_CHECK(err, n_nodes > 0, "the sourced waves' isotropic part: no angle gamma_k with sin(gamma_k) > 0: add pi/2 to gamma_k");
+  VF_CHECK(err, n_nodes > 0, "the sourced waves (output = gw): no angle gamma_k with sin(gamma_k) > 0 (at gamma_k = 0 nothing is "
+                             "sourced): add pi/2 to gamma_k");
   for (int i = 0; i < n_nodes; i++)
     for (int j = i + 1; j < n_nodes; j++) {
       double ci = cos(pt->gamma_k[nodes[i]]), cj = cos(pt->gamma_k[nodes[j]]);
@@ -81,20 +82,8 @@ int spectra_gw_init(struct gw_spectrum *gw, const struct perturbations *pt, cons
                     const struct primordial *pm, vf_err *err) {
   memset(gw, 0, sizeof *gw);
   if (!pt->gw) return VF_OK;
-  int nodes[PT_MAX_ANGLES], n_nodes = 0; /* the angles with sin gamma_k > 0, by cos^2 increasing */
-  for (int ia = 0; ia < pt->n_angles; ia++)
-    if (sin(pt->gamma_k[ia]) > 1e-6) nodes[n_nodes++] = ia;
-  VF_CHECK(err, n_nodes > 0, "output = gw: no angle gamma_k with sin(gamma_k) > 0 (at gamma_k = 0 nothing is sourced): "
-                             "add pi/2 to gamma_k");
-  for (int i = 0; i < n_nodes; i++)
-    for (int j = i + 1; j < n_nodes; j++) {
-      double ci = cos(pt->gamma_k[nodes[i]]), cj = cos(pt->gamma_k[nodes[j]]);
-      if (cj * cj < ci * ci) {
-        int t = nodes[i];
-        nodes[i] = nodes[j];
-        nodes[j] = t;
-      }
-    }
+  double w[PT_MAX_ANGLES]; /* the isotropic part's weights of the angles (sin gamma_k > 0 only) */
+  VF_TRY(err, spectra_gw_direction_weights(pt, w, err));
   gw->n_angles = pt->n_angles;
   memcpy(gw->gamma_k, pt->gamma_k, sizeof gw->gamma_k);
   int k0 = 0;
@@ -115,13 +104,8 @@ int spectra_gw_init(struct gw_spectrum *gw, const struct perturbations *pt, cons
       gw->omega[(size_t)ia * gw->n_k + ik] = PR * pt->gw_energy[at] / (12. * H0 * H0);
       gw->tau_wkb_max = fmax(gw->tau_wkb_max, pt->gw_tau_wkb[at]);
     }
-    double x[PT_MAX_ANGLES], b[PT_MAX_ANGLES];
-    for (int i = 0; i < n_nodes; i++) {
-      double c = cos(pt->gamma_k[nodes[i]]), s2 = 1. - c * c;
-      x[i] = c * c;
-      b[i] = gw->omega[(size_t)nodes[i] * gw->n_k + ik] / (s2 * s2);
-    }
-    gw->omega_iso[ik] = direction_average(x, b, n_nodes);
+    gw->omega_iso[ik] = 0;
+    for (int ia = 0; ia < pt->n_angles; ia++) gw->omega_iso[ik] += w[ia] * gw->omega[(size_t)ia * gw->n_k + ik];
     gw->h_c[ik] = sqrt(6. * gw->omega_iso[ik]) * H0 / k;
   }
   VF_TRY(err, omega_A_max(ba, &gw->omega_A_max, err));
