@@ -17,27 +17,41 @@
   "reio_parametrization = reio_camb\nz_reio = 7.67\nA_s = 2.1e-9\nn_s = 0.9649\nk_pivot = 0.05\n"   \
   "recombination = RECFAST\n"
 
-/* Reads `text` (then `pre`) into ini (initialised here, freed by the caller) and computes c. */
-static inline int chain_compute(const char *text, const char *pre, struct ini *ini, struct cosmology *c, vf_err *err) {
+/* Reads `text` (then `pre`) into ini (initialised here, freed by the caller) and c's input, not computed yet. */
+static inline int chain_read(const char *text, const char *pre, struct ini *ini, struct cosmology *c, vf_err *err) {
   ini_init(ini);
   memset(c, 0, sizeof *c);
   vf_err_clear(err);
   int status = ini_load_string(ini, text, "<test>", err);
   if (status == VF_OK && pre != NULL) status = ini_load_file(ini, pre, err);
   if (status == VF_OK) status = cosmology_read(c, ini, NULL, err);
+  return status;
+}
+
+/* chain_read, then c computed. */
+static inline int chain_compute(const char *text, const char *pre, struct ini *ini, struct cosmology *c, vf_err *err) {
+  int status = chain_read(text, pre, ini, c, err);
   if (status == VF_OK) status = cosmology_compute(c, err);
   return status;
 }
 
-/* The same with an ini of its own, kept in c->ini and released by chain_free. */
-static inline int chain_compute_own(const char *text, const char *pre, struct cosmology *c, vf_err *err) {
+/* chain_read with an ini of its own, kept in c->ini and released by chain_free: for a test that sets
+ * members between reading and computing (cosmology_compute next). */
+static inline int chain_read_own(const char *text, const char *pre, struct cosmology *c, vf_err *err) {
   struct ini *ini = malloc(sizeof *ini);
   if (ini == NULL) {
     memset(c, 0, sizeof *c);
     VF_FAIL(err, "out of memory");
   }
-  int status = chain_compute(text, pre, ini, c, err);
+  int status = chain_read(text, pre, ini, c, err);
   c->ini = ini;
+  return status;
+}
+
+/* The same computed. */
+static inline int chain_compute_own(const char *text, const char *pre, struct cosmology *c, vf_err *err) {
+  int status = chain_read_own(text, pre, c, err);
+  if (status == VF_OK) status = cosmology_compute(c, err);
   return status;
 }
 

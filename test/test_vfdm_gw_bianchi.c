@@ -29,15 +29,8 @@
 static int run(const char *extra, struct cosmology *c) {
   char text[4096];
   snprintf(text, sizeof text, "%soutput = mPk\nz_pk = 0\nP_k_max_h/Mpc = 1\n%s", CHAIN_COSMOLOGY, extra);
-  struct ini *ini = malloc(sizeof *ini);
   vf_err err;
-  vf_err_clear(&err);
-  memset(c, 0, sizeof *c);
-  if (ini == NULL) return 0;
-  ini_init(ini);
-  c->ini = ini;
-  int status = ini_load_string(ini, text, "<test>", &err);
-  if (status == VF_OK) status = cosmology_read(c, ini, NULL, &err);
+  int status = chain_read_own(text, NULL, c, &err);
   c->pt.history_constraints = 1;
   if (status == VF_OK) status = cosmology_compute(c, &err);
   CHECK(status == VF_OK, "run %s: %s", extra, err.msg);

@@ -34,14 +34,7 @@ static int run(const char *mass, const char *Omega_vf, const char *gammas, const
            "l_max_scalars = 600\nl_max_tensors = 300\ncl_anisotropy = no\n%s",
            CHAIN_COSMOLOGY, 0.26447 - Om + 1e-6, Omega_vf, mass, gammas, extra);
   vf_err err;
-  vf_err_clear(&err);
-  memset(c, 0, sizeof *c);
-  struct ini *ini = malloc(sizeof *ini);
-  if (ini == NULL) return 0;
-  ini_init(ini);
-  c->ini = ini;
-  int status = ini_load_string(ini, text, "<test>", &err);
-  if (status == VF_OK) status = cosmology_read(c, ini, NULL, &err);
+  int status = chain_read_own(text, NULL, c, &err);
   c->pt.gw_cl_test_source = test_source;
   if (status == VF_OK) status = cosmology_compute(c, &err);
   CHECK(status == VF_OK, "run m = %s, Omega_vf = %s, %s: %s", mass, Omega_vf, extra, err.msg);
