@@ -125,6 +125,19 @@ expect_error "m_ncdm too short" "ncdm2.ini:2: key 'm_ncdm': 1 value(s) for N_ncd
 printf 'scf_parameters = 1e-22, 1e-16\n' >"$tmp/massonly.ini"
 expect_ok "mass without abundance" "$tmp/massonly.ini"
 expect_text "mass without abundance: note" "$tmp/err" "massonly.ini:1: key 'scf_parameters': no scalar field: its abundance (Omega_sf, omega_sf or Omega_scf) is not given"
+# and an abundance without its mass is no field either (class.SFDM's explanatory.ini has omega_vf and no
+# vector-field mass, a key class.SFDM does not read): a note, and the run is the run without the line
+printf 'omega_vf = 0.12\nOmega_sf = 0.1\nwrite background = yes\nroot = %s/nomass_\n' "$tmp" >"$tmp/nomass.ini"
+expect_ok "abundance without mass" "$tmp/nomass.ini"
+expect_text "abundance without mass: note" "$tmp/err" "nomass.ini:1: key 'omega_vf': no vector field: an abundance without a mass (m_vf, eV) is not a field"
+expect_text "abundance without mass: scalar note" "$tmp/err" "nomass.ini:2: key 'Omega_sf': no scalar field: an abundance without a mass (m_sf, eV)"
+printf 'write background = yes\nroot = %s/nomass0_\n' "$tmp" >"$tmp/nomass0.ini"
+expect_ok "abundance without mass: the run without the lines" "$tmp/nomass0.ini"
+if cmp -s "$tmp/nomass_background.dat" "$tmp/nomass0_background.dat"; then
+  passed=$((passed + 1))
+else
+  failed=$((failed + 1)); echo "FAIL abundance without mass: background differs from the run without the lines"
+fi
 
 # the options of CLASS's own files (default.ini: HyRec; base_2015/2018: halofit, one massive
 # neutrino, lensed C_l) are all computed
@@ -157,11 +170,11 @@ expect_ok "no dark matter" "$tmp/nodm.ini"
 expect_text "no dark matter: note" "$tmp/err" "note: there is no dark matter in this run"
 printf 'Omega_vf = 0.2\nm_fv = 1e-22\n' >"$tmp/mfv.ini"
 expect_error "misspelled mass" "mfv.ini:2: unknown key 'm_fv' (did you mean 'm_vf'?)" "$tmp/mfv.ini"
-expect_no_text "misspelled mass: not blamed on Omega_vf" "$tmp/err" "needs its mass"
+expect_no_text "misspelled mass: not blamed on Omega_vf" "$tmp/err" "no vector field"
 
 printf 'Omega_vf = 0.26\nm_vf = -1\nomega_cdm = 0\n' >"$tmp/badmass.ini"
 expect_error "bad mass" "badmass.ini:2: key 'm_vf': the mass -1 eV must be positive" "$tmp/badmass.ini"
-expect_no_text "bad mass: its consequences are not problems" "$tmp/err" "needs its mass"
+expect_no_text "bad mass: its consequences are not problems" "$tmp/err" "no vector field"
 expect_no_text "bad mass: no notes before the error" "$tmp/err" "no dark matter"
 
 # write primordial (CLASS's primordial_Pk.dat): with n_s = 1 the spectrum is A_s at every k

@@ -143,7 +143,6 @@ static void input_errors(void) {
   expect_error(BASE "Omega_sf = 0.2\nm_sf = 1e-24\nscf_parameters = 1e-24\n", "the same quantity is given twice");
   expect_error(BASE "Omega_sf = 0.2\nm_sf = 0\n", "bad.ini:8: key 'm_sf'");
   expect_error(BASE "Omega_scf = 0.2\nscf_parameters = 1e-30, 1e-16\n", "bad.ini:8: key 'scf_parameters'");
-  expect_error(BASE "Omega_sf = 0.2\n", "needs its mass");
   expect_error(BASE "Omega_scf = 0.2\nscf_parameters = 1e-24\nattractor_ic_scf = no\n", "is not supported");
   expect_error(BASE "omega_sf = -0.01\nm_sf = 1e-24\n", "must not be negative");
 }

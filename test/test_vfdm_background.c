@@ -355,7 +355,6 @@ static void input_errors(void) {
   expect_error(BASE "Omega_vf = 0.2\nm_vf = -1e-22\n", "must be positive");
   expect_error(BASE "Omega_vf = 0.2\nm_vf = 1e-29\n", "bad.ini:8: key 'm_vf': the mass 1e-29 eV is below 1e-28");
   expect_error(BASE "Omega_vf = 0.2\nm_vf = 1e-24\nvf_parameters = 1e-24, 1\n", "the same quantity is given twice");
-  expect_error(BASE "Omega_vf = 0.2\n", "needs its mass");
   expect_error(BASE "Omega_vf = -0.2\nm_vf = 1e-24\n", "must not be negative");
   expect_error(BASE "Omega_vf = 0.2\nm_vf = 1e-24\nvf_geometry = bianchi2\n", "bad.ini:9: key 'vf_geometry'");
   expect_error(BASE "Omega_vf = 0.2\nm_vf = 1e-24\nvf_geometry = frw\nvector_background_mode = frw\n",

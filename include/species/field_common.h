@@ -57,6 +57,15 @@ int field_read_abundance(struct ini *ini, const struct background *ba, const cha
                          const int *is_reduced, int n, double *Omega, int *found, int *which,
                          vf_err *err);
 
+/* A field is in the run when it has both an abundance > 0 and a mass: returns 1 then, else 0. One
+ * without the other is not an error but a note naming its line (stderr, at any verbosity): a mass
+ * alone, or an abundance alone (class.SFDM's own explanatory.ini sets omega_vf with no vector-field
+ * mass, a key class.SFDM does not read: its run has no vector field, and so has ours). field is
+ * "vector" or "scalar"; abundance_names its abundance keys for the note; abundance_key the one read
+ * (NULL when none); mass_key / list_key its two mass keys (m_vf, vf_parameters). */
+int field_is_active(struct ini *ini, const char *field, const char *abundance_names, const char *abundance_key,
+                    double Omega, int have_mass, const char *mass_key, const char *list_key);
+
 /* class.VFDM / class.SFDM keys that only steer their own shooting (attractor_ic_*, *_tuning_index,
  * the guesses after the mass in *_parameters): accepted, ignored, a note on stderr at verbose > 0.
  * attractor_ic_* = no (explicit initial field values) is not supported and is an error.

@@ -107,6 +107,22 @@ int field_read_abundance(struct ini *ini, const struct background *ba, const cha
   return VF_OK;
 }
 
+int field_is_active(struct ini *ini, const char *field, const char *abundance_names, const char *abundance_key,
+                    double Omega, int have_mass, const char *mass_key, const char *list_key) {
+  char at[256];
+  if (abundance_key != NULL && Omega > 0 && have_mass) return 1;
+  if (have_mass) {
+    const char *key = ini_lookup(ini, mass_key) ? mass_key : list_key;
+    ini_note(ini, "%s: no %s field: its abundance (%s) is %s", ini_where(ini, key, at, sizeof at), field,
+             abundance_names, abundance_key != NULL ? "0" : "not given");
+  } else if (abundance_key != NULL && Omega > 0) {
+    ini_note(ini, "%s: no %s field: an abundance without a mass (%s, eV) is not a field, and is not "
+                  "counted (class.SFDM, whose explanatory.ini has such a line, does not read it): give %s to "
+                  "include the field", ini_where(ini, abundance_key, at, sizeof at), field, mass_key, mass_key);
+  }
+  return 0;
+}
+
 int field_ignore_shooting_keys(struct ini *ini, const struct background *ba, const char *code,
                                const char *attractor_key, const char *tuning_key,
                                const char *list_key, int n_ignored_list, vf_err *err) {

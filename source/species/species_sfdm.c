@@ -60,17 +60,9 @@ static int sfdm_read(void *data, struct ini *ini, struct background *ba, int *ac
   VF_TRY(err, field_read_mass(ini, "m_sf", "scf_parameters", &self->m_eV, &have_mass, &n_ignored, err));
   VF_TRY(err, field_ignore_shooting_keys(ini, ba, "class.SFDM", "attractor_ic_scf", "scf_tuning_index",
                                          "scf_parameters", n_ignored, err));
-  *active = have_Omega && self->Omega0 > 0;
-  if (!*active && have_mass) { /* a mass alone is not a field: say so rather than drop it silently */
-    char at[256];
-    const char *mkey = ini_lookup(ini, "m_sf") ? "m_sf" : "scf_parameters";
-    ini_note(ini, "%s: no scalar field: its abundance (Omega_sf, omega_sf or Omega_scf) is %s", ini_where(ini, mkey, at, sizeof at),
-             have_Omega ? "0" : "not given");
-  }
-  char where[256];
-  if (*active)
-    VF_CHECK(err, have_mass, "%s: a scalar field needs its mass: give m_sf (eV)",
-             ini_where_absent(ini, "m_sf", abundance_keys[which_Omega], where, sizeof where));
+  *active = field_is_active(ini, "scalar", "Omega_sf, omega_sf or Omega_scf", have_Omega ? abundance_keys[which_Omega] : NULL,
+                            self->Omega0, have_mass, "m_sf", "scf_parameters");
+  if (!*active) self->Omega0 = 0;
   self->m = self->m_eV * VF_EV_OVER_INV_MPC;
   *Omega0 = self->Omega0;
   return VF_OK;

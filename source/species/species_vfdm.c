@@ -245,13 +245,9 @@ static int vfdm_read(void *data, struct ini *ini, struct background *ba, int *ac
   VF_TRY(err, field_ignore_shooting_keys(ini, ba, "class.VFDM", "attractor_ic_vf", "vf_tuning_index",
                                          "vf_parameters", n_ignored, err));
 
-  *active = have_Omega && self->Omega0 > 0;
-  if (!*active && have_mass) { /* a mass alone is not a field: say so rather than drop it silently */
-    char at[256];
-    const char *mkey = ini_lookup(ini, "m_vf") ? "m_vf" : "vf_parameters";
-    ini_note(ini, "%s: no vector field: its abundance (Omega_vf or omega_vf) is %s", ini_where(ini, mkey, at, sizeof at),
-             have_Omega ? "0" : "not given");
-  }
+  *active = field_is_active(ini, "vector", "Omega_vf or omega_vf", have_Omega ? abundance_keys[which_Omega] : NULL,
+                            self->Omega0, have_mass, "m_vf", "vf_parameters");
+  if (!*active) self->Omega0 = 0;
   /* A homogeneous vector field along one axis makes the paper's Bianchi I space: anisotropic but
    * spatially flat. Curved anisotropic spaces are other Bianchi types (V and VII_h open, IX closed),
    * with their own background equations, not this model. */
@@ -267,9 +263,6 @@ static int vfdm_read(void *data, struct ini *ini, struct background *ba, int *ac
              ini_where(ini, "Omega_k", where, sizeof where));
   if (*active) note_class_vfdm_geometry(ini);
   if (*active && self->geometry == VFDM_BIANCHI) vfdm_shear_exact_note(ini, self->shear_order, self->gamma_k, self->n_gamma);
-  if (*active)
-    VF_CHECK(err, have_mass, "%s: a vector field needs its mass: give m_vf (eV)",
-             ini_where_absent(ini, "m_vf", abundance_keys[which_Omega], where, sizeof where));
   self->m = self->m_eV * VF_EV_OVER_INV_MPC;
   *Omega0 = self->Omega0;
   return VF_OK;
