@@ -103,6 +103,12 @@ int main(void) {
     const double size = light.gwc.iso.cl[CL_BB][80] / light.tc.cl[CL_BB][80];
     printf("1e-24 eV, Omega_vf = 0.01: BB_gw / BB(r = 0.01) at l = 80: %.3g\n", size);
     CHECK(size > 0.72e-9 && size < 2.9e-9, "1e-24 eV: BB_gw / BB(r = 0.01) at l = 80 = %g (was 1.43e-9)", size);
+    /* the note on the k convergence: where modes that saw the oscillation enter (1e-24 eV), not at 1e-18 eV */
+    char note_hi[2048], note_light[2048];
+    spectra_gw_note(&hi.gw, note_hi, sizeof note_hi);
+    spectra_gw_note(&light.gw, note_light, sizeof note_light);
+    CHECK(strstr(note_light, "gw_cl: the sourced C_l take modes to k =") != NULL, "1e-24 eV: no gw_cl note in '%s'", note_light);
+    CHECK(strstr(note_hi, "gw_cl:") == NULL, "1e-18 eV: a gw_cl note '%s'", note_hi);
   }
   chain_free(&hi);
   chain_free(&lo);

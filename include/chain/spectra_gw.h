@@ -30,6 +30,7 @@ struct gw_spectrum {
                            oscillation cut off) */
   double k_oscillating; /* 1/Mpc: modes above, k tau_smooth > GW_K_TAU_OSC_MAX, saw the field oscillate near or
                            inside the horizon (the note) */
+  double k_cl_max;      /* 1/Mpc: the last mode the sourced C_l take (gw_cl), 0 without them */
 };
 
 /* Modes that are waves today: k tau_0 at least this (the invariant is H'^2 + k^2 H^2 to O((k tau_0)^-2)) */

@@ -2,6 +2,7 @@
 #include "spectra_gw.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -115,6 +116,7 @@ int spectra_gw_init(struct gw_spectrum *gw, const struct perturbations *pt, cons
     if (spt != NULL && spt->gw_source_smooth_from != NULL) gw->tau_smooth = fmax(gw->tau_smooth, spt->gw_source_smooth_from(ba, s));
   }
   gw->k_oscillating = gw->tau_smooth > 0 ? GW_K_TAU_OSC_MAX / gw->tau_smooth : HUGE_VAL;
+  if (pt->gw_cl && pt->gw_cl_n_k > 0) gw->k_cl_max = pt->k[pt->gw_cl_n_k - 1];
   return VF_OK;
 }
 
@@ -127,35 +129,47 @@ void spectra_gw_free(struct gw_spectrum *gw) {
   memset(gw, 0, sizeof *gw);
 }
 
+/* Appends to the note, a line per call. */
+static void note_line(char *buf, size_t size, const char *fmt, ...) {
+  size_t used = strlen(buf);
+  if (used + 2 >= size) return;
+  if (used > 0) buf[used++] = '\n', buf[used] = 0;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf + used, size - used, fmt, ap);
+  va_end(ap);
+}
+
 void spectra_gw_note(const struct gw_spectrum *gw, char *buf, size_t size) {
   buf[0] = 0;
-  if (gw->n_k > 0 && gw->k[gw->n_k - 1] > gw->k_oscillating) {
-    int n = snprintf(buf, size,
-                     "note: output = gw: the modes above k = %.3g 1/Mpc (k tau > %g at tau = %.3g Mpc, where the field's "
-                     "oscillation is cut off, vf_theta_cutoff) saw it oscillate near or inside the horizon: their Omega_GW "
-                     "depends on the integration's tolerance (factors of a few at 1e-24 eV) and is not reliable.",
-                     gw->k_oscillating, GW_K_TAU_OSC_MAX, gw->tau_smooth);
-    if (n < 0 || (size_t)n >= size || !gw->unreliable) return;
-    buf += n;
-    size -= (size_t)n;
-    snprintf(buf, size, "\n");
-    buf += 1;
-    size -= 1;
-  }
-  if (!gw->unreliable) return;
-  snprintf(buf, size,
-           "note: output = gw: the field's share before it oscillates is %.3g (|sigma_A| / 4 conf_H) > %g: the first-order "
-           "source (first order in sigma/H, doc/vfdm-gravitational-waves.md) cancels to 13 %% outside the horizon and its "
-           "neglected O(Omega_A^2) terms are > 10 %% of it: Omega_GW is not reliable here (not even its sign outside the "
-           "horizon at 0.048)",
-           gw->omega_A_max, GW_OMEGA_A_RELIABLE);
+  if (gw->n_k > 0 && gw->k[gw->n_k - 1] > gw->k_oscillating)
+    note_line(buf, size,
+              "note: output = gw: the modes above k = %.3g 1/Mpc (k tau > %g at tau = %.3g Mpc, where the field's "
+              "oscillation is cut off, vf_theta_cutoff) saw it oscillate near or inside the horizon: their Omega_GW "
+              "depends on the integration's tolerance (factors of a few at 1e-24 eV) and is not reliable.",
+              gw->k_oscillating, GW_K_TAU_OSC_MAX, gw->tau_smooth);
+  /* measured (doc/vfdm-gravitational-waves.md, "Convergence in k"): such modes keep the sourced C_l from
+   * converging as the tensor modes' k_max grows; without them (1e-18 eV) they converge */
+  if (gw->k_cl_max > gw->k_oscillating)
+    note_line(buf, size,
+              "note: gw_cl: the sourced C_l take modes to k = %.3g 1/Mpc, above %.3g 1/Mpc: there they are not converged "
+              "in k (1e-24 eV: BB at l = 250 +42 %%, then +21 %% as tensor_k_max_tau0_over_l_max goes 3 -> 6 -> 12); "
+              "raise tensor_k_max_tau0_over_l_max to see how far they move.",
+              gw->k_cl_max, gw->k_oscillating);
+  if (gw->unreliable)
+    note_line(buf, size,
+              "note: output = gw: the field's share before it oscillates is %.3g (|sigma_A| / 4 conf_H) > %g: the "
+              "first-order source (first order in sigma/H, doc/vfdm-gravitational-waves.md) cancels to 13 %% outside "
+              "the horizon and its neglected O(Omega_A^2) terms are > 10 %% of it: Omega_GW is not reliable here (not "
+              "even its sign outside the horizon at 0.048)",
+              gw->omega_A_max, GW_OMEGA_A_RELIABLE);
 }
 
 int spectra_gw_write(const struct gw_spectrum *gw, const char *path, int headers, vf_err *err) {
   struct outfile out;
   VF_TRY(err, outfile_open(&out, path, err));
   if (headers) {
-    char note[1024];
+    char note[2048];
     spectra_gw_note(gw, note, sizeof note);
     fprintf(out.f, "# Gravitational waves sourced by the scalar modes through the vector field's Bianchi I background\n"
                    "# (first order in the perturbations and in sigma/H; + polarisation; doc/vfdm-gravitational-waves.md).\n"
