@@ -391,7 +391,7 @@ static void inputs(void) {
       {"Omega_k = 0.01\nOmega_vf = 0.1\nm_vf = 1e-24\n", "Bianchi type I, flat by construction"},
       {"Omega_k = 0.01\nOmega_vf = 0.1\nm_vf = 1e-24\n", "IX (closed)"},
       {"Omega_k = 0.01\nmodes = s, t\noutput = tCl\n", "key 'Omega_k': Omega_k = 0.01: tensor modes in a curved universe"},
-      {"Omega_k = -0.2\noutput = tCl\nl_max_scalars = 50\n", "too close to the equator"},
+      {"Omega_k = -0.9\noutput = tCl\nl_max_scalars = 50\n", "reaches past the antipode"},
   };
   vf_err err;
   struct cosmology c;

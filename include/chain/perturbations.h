@@ -21,7 +21,8 @@ int perturbations_init(struct perturbations *pt, const struct background *ba,
                        const struct thermodynamics *th, vf_err *err);
 void perturbations_free(struct perturbations *pt);
 /* The reach in k (1/Mpc) of the temperature and polarisation modes: cmb_k_max_tau0_over_l_max
- * max(l_max_sources, l_max_scalars + cmb_k_l_margin, cmb_k_l_floor) / tau_0 (tau_0 known after init). */
+ * max(l_max_sources, l_max_scalars + cmb_k_l_margin, cmb_k_l_floor) / (tau_0 angular_rescaling) (known after
+ * init). */
 double perturbations_k_max_tp(const struct perturbations *pt);
 
 /* Writes <root>perturbations_k<i>_s.dat for each k_output_values entry (suffix _g<j> per angle

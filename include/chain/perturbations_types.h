@@ -204,6 +204,9 @@ struct perturbations {
   int tensor_layout_only;           /* a tensor instance that only lends its layout and times (gw_cl without t
                                        in modes): no modes integrated */
   double tau_0;
+  double angular_rescaling;         /* ra_star / (tau_0 - tau_star), CLASS's: 1 flat; with curvature the last
+                                       scattering's angular distance over its conformal one (< 1 closed, > 1
+                                       open), which sets the k that reaches a given l */
   double tau_switch_hi;             /* tau at z = 100: upper bracket of the approximation switches */
 };
 

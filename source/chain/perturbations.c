@@ -419,6 +419,14 @@ static int time_table_init(struct perturbations *pt, const struct background *ba
   VF_TRY(err, choose_a_min(pt, ba, err));
   VF_TRY(err, pt_time_table_init(&pt->table, ba, th, pt->pr.a_min_table, pt->pr.time_table_size, err));
   pt->tau_0 = exp(pt->table.x[pt->table.n - 1]);
+  /* closed: the C_l's line of sight, sqrt(K) (tau_0 - tau), may pass the equator (every nu is then an integer,
+   * cmb/transfer.c) but not the antipode, where the angular distance and with it the last scattering's scales vanish */
+  const double chi_max = ba->sgnK > 0 ? sqrt(ba->K) * pt->tau_0 : 0;
+  VF_CHECK(err, !(pt->output & PT_OUT_CL) || chi_max < VF_PI,
+           "a closed universe with sqrt(K) tau_0 = %g (Omega_k = %g): the C_l's line of sight reaches past the antipode "
+           "(pi), where the last scattering's angular distance vanishes",
+           chi_max, -ba->K / (ba->H0 * ba->H0));
+  pt->angular_rescaling = ba->sgnK == 0 ? 1. : th->ra_star / (pt->tau_0 - th->tau_star);
   return VF_OK;
 }
 
@@ -929,8 +937,11 @@ void perturbations_free(struct perturbations *pt) {
 }
 
 double perturbations_k_max_tp(const struct perturbations *pt) {
-  if (pt->tensor) return pt->pr.tensor_k_max_tau0_over_l_max * pt->l_max_tensors / pt->tau_0;
+  /* a mode reaches l = k ra_star, not k (tau_0 - tau_star): in a closed space ra_star is the shorter (Omega_k = -0.25:
+   * 0.596 of it), and without the rescaling the C_l the lensing takes beyond l_max_scalars go negative */
+  const double tau = pt->tau_0 * pt->angular_rescaling;
+  if (pt->tensor) return pt->pr.tensor_k_max_tau0_over_l_max * pt->l_max_tensors / tau;
   int l_src = pt->l_max_sources > 0 ? pt->l_max_sources : pt->l_max_cl;
   double l_reach = fmax(fmax(l_src, pt->l_max_cl + pt->pr.cmb_k_l_margin), pt->pr.cmb_k_l_floor);
-  return pt->pr.cmb_k_max_tau0_over_l_max * l_reach / pt->tau_0;
+  return pt->pr.cmb_k_max_tau0_over_l_max * l_reach / tau;
 }

@@ -559,11 +559,12 @@ static int transfer_compute(struct transfer *tr, const struct background *ba, co
   if (tr->sgnK != 0) q_max = sqrt(q_max * q_max + tr->K), tr->q_max_tp = sqrt(tr->q_max_tp * tr->q_max_tp + tr->K);
   double nu_c = 1. / tr->pr.q_logstep;
   if (tr->sgnK > 0) {
-    const double chi_max = r * tr->tau_0;
-    VF_CHECK(err, chi_max < 1.2, "transfer: a closed universe with sqrt(K) tau_0 = %g (Omega_k = %g): its line of "
-             "sight reaches too close to the equator (1.2) for the C_l here", chi_max, -tr->K / (ba->H0 * ba->H0));
-    for (;; nu_c *= 1.05) { /* hyperspherical.c's condition for a non-integer nu, with a margin */
-      double l_nu = ceil(nu_c) - 1., x = nu_c * sin(chi_max), alpha = l_nu > x ? acosh(l_nu / x) : 0.;
+    /* The interpolant needs nu_c past the turning points at the line of sight's largest sin chi, which move
+     * out of reach as chi_max nears the equator: from there (Omega_k below about -0.2 at l = 2500) every nu
+     * is an integer, exact, at a cost that grows as q_max / sqrt(K). chi_max < pi: perturbations.c. */
+    const double chi_max = r * tr->tau_0, nu_all = q_max / r, s_max = chi_max < 0.5 * VF_PI ? sin(chi_max) : 1.;
+    for (; nu_c < nu_all; nu_c *= 1.05) { /* hyperspherical.c's condition for a non-integer nu, with a margin */
+      double l_nu = ceil(nu_c) - 1., x = nu_c * s_max, alpha = l_nu > x ? acosh(l_nu / x) : 0.;
       if (l_nu * (alpha - tanh(alpha)) >= 20.) break;
     }
   }
