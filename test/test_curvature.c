@@ -68,7 +68,7 @@ static void against_class_pk(double Omega_k, const char *extra, const char *name
   chain_free(&c);
 }
 
-/* ---- C_l against CLASS (cl_ref built as test/gen_curv_cl_ref.py says) ---- */
+/* ---- C_l against CLASS at cl_ref.pre (test/gen_class_cl_ref.py; the headers say how each was run) ---- */
 
 #define L_TOP 2500
 #define CL "output = tCl, pCl, lCl\nlensing = yes\nl_max_scalars = 2500\n"
@@ -103,6 +103,15 @@ static void against_class_cl(double Omega_k, const char *name) {
                   3e-3);
     cl_stat_check(label, "lensed BB", cl_table_compare(c.le.bb, &le, 4, 2, L_TOP, 0, 0), 5e-3, 2e-2);
   }
+  chain_free(&c);
+  /* CLASS's run stops phi phi at l_max + its delta_l_max = 1000 (ours: 1500), which leaves its lensed BB short
+   * by 1.7 % at l = 2500 (+0.01): with CLASS's 1000 ours is CLASS's like for like */
+  snprintf(text, sizeof text, "Omega_k = %g\n" CL "delta_l_max = 1000\n", Omega_k);
+  status = run(text, &c, &err);
+  CHECK(status == VF_OK, "%s C_l with delta_l_max = 1000: %s", label, err.msg);
+  if (status == VF_OK)
+    cl_stat_check(label, "lensed BB, CLASS's delta_l_max", cl_table_compare(c.le.bb, &le, 4, 2, L_TOP, 0, 0), 1e-3,
+                  3e-3);
   chain_free(&c);
 }
 
