@@ -115,6 +115,35 @@ static void against_class_cl(double Omega_k, const char *name) {
   chain_free(&c);
 }
 
+/* ---- a closed universe past the equator: Omega_k = -0.25, sqrt(K) tau_0 = 1.65 (every nu an integer) ---- */
+
+/* Against CLASS at its default precision (test/data/curv_m25_cl.ini, 1.3 CPU min), unlensed TT, EE for l >= 10:
+ * CLASS's default is the coarser here (at l < 10 it differs from ours by up to 1 %, alternating from one l to the
+ * next, where finer sampling moves ours by < 6e-4; its phi phi is rough by 0.5 - 1.7 % across every 100 multipoles,
+ * ours by < 3e-4: doc/curvature.md), so the bounds are loose: they catch a wrong
+ * geometry (the peaks' positions), not CLASS's sampling. The lensed run itself is the regression: with the flat
+ * k reach the C_l it takes beyond l_max_scalars went negative (an error). */
+static void past_the_equator(void) {
+  static struct cl_table u, le;
+  if (!cl_table_load_complete("test/data/curv_m25_cl_unlensed.dat", &u, 2, L_TOP) ||
+      !cl_table_load_complete("test/data/curv_m25_cl_lensed.dat", &le, 2, L_TOP)) {
+    CHECK(0, "cannot read test/data/curv_m25_cl_*.dat");
+    return;
+  }
+  vf_err err;
+  struct cosmology c;
+  int status = run("Omega_k = -0.25\n" CL, &c, &err);
+  CHECK(status == VF_OK, "Omega_k = -0.25 lensed C_l: %s", err.msg);
+  if (status == VF_OK) {
+    printf("Omega_k = -0.25 (past the equator): C_l against CLASS's default precision, 10 <= l <= %d\n", L_TOP);
+    cl_stat_check("Omega_k = -0.25", "unlensed TT", cl_table_compare(c.hr.cl[CL_TT], &u, 1, 10, L_TOP, 0, 0), 1.5e-3,
+                  1e-2);
+    cl_stat_check("Omega_k = -0.25", "unlensed EE", cl_table_compare(c.hr.cl[CL_EE], &u, 2, 10, L_TOP, 0, 0), 1.5e-3,
+                  1e-2);
+  }
+  chain_free(&c);
+}
+
 /* ---- background against CLASS ---- */
 
 static void against_class_background(double Omega_k, const char *name, double theta_s_class) {
@@ -445,6 +474,7 @@ int main(void) {
   hmcode_growth();
   against_class_cl(-0.01, "curv_m");
   against_class_cl(0.01, "curv_p");
+  past_the_equator();
   limits();
   inputs();
   char cmd[512];
