@@ -4,8 +4,9 @@
  * (CLASS's thermodynamics_verbose = 1 report of the same input: 1.054899 closed, 1.026147 open).
  * and P(k) at z = 0 and 2 (our default precision; the issue's 0.05 % rms / 0.15 % max for k <= 10 h/Mpc),
  * also with a 0.06 eV neutrino (+0.01), PPF w0 = -0.8, wa = -0.6 (-0.01) and a w0 = -0.9, cs2 = 1 fluid (+0.01),
- * and halofit's P_nl (+0.01); the C_l (tCl, pCl, lCl, lensed) against CLASS's cl_ref.pre accuracy built as
- * test/gen_curv_cl_ref.py says (flat cl_ref times CLASS's curved / flat ratio at default precision).
+ * and halofit's P_nl (+0.01); the C_l (tCl, pCl, lCl, lensed) against CLASS run at cl_ref.pre (the closed one with
+ * one setting changed, as its files' headers say: test/data/curv_{m,p}_cl.ini), and a closed universe past the
+ * equator (-0.25) against CLASS's default.
  * Then the limit Omega_k -> 0 from both sides (background; C_l; P(k) for Lambda-CDM, the scalar field and
  * the vector field without its shear), the budget rule and the errors. */
 #include <math.h>
