@@ -116,7 +116,7 @@ static void against_class_cl(double Omega_k, const char *name) {
   chain_free(&c);
 }
 
-/* ---- a closed universe past the equator: Omega_k = -0.25, sqrt(K) tau_0 = 1.65 (every nu an integer) ---- */
+/* ---- a closed universe past the equator: Omega_k = -0.25, sqrt(K) tau_0 = 1.70 (every nu an integer) ---- */
 
 /* Against CLASS at its default precision (test/data/curv_m25_cl.ini, 1.3 CPU min), unlensed TT, EE for l >= 10:
  * CLASS's default is the coarser here (at l < 10 it differs from ours by up to 1 %, alternating from one l to the
