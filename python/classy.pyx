@@ -759,7 +759,7 @@ cdef class Class:
         if self.c.stage == 0 or self.c.gw.k == NULL:
             raise CosmoSevereError("gw: add gw to 'output' (with a vector field, Omega_vf > 0, in Bianchi I)")
         n, na = self.c.gw.n_k, self.c.gw.n_angles
-        cdef char note[2048]
+        cdef char note[C.GW_NOTE_SIZE]
         C.spectra_gw_note(&self.c.gw, note, sizeof(note))
         return {"k": np.array([self.c.gw.k[i] for i in range(n)]),
                 "f": np.array([self.c.gw.f_hz[i] for i in range(n)]),

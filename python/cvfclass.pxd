@@ -202,6 +202,8 @@ cdef extern from "spectra_gw.h":
         double omega_A_max
         int unreliable
         double k_oscillating
+    enum:
+        GW_NOTE_SIZE
     void spectra_gw_note(const gw_spectrum *gw, char *buf, size_t size)
 
 cdef extern from "tensor_cl.h":

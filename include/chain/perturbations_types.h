@@ -181,8 +181,9 @@ struct perturbations {
   int n_out;                        /* every time a mode reports at: tau_z and tau_src merged */
   double *tau_out;
   int *out_index;                   /* >= 0: sample z index; < 0: source time -1 - index */
-  int history_constraints;          /* 1: the histories get the two Einstein equations the modes do not impose
-                                       (perturbations_mode.c, einstein_residuals); no input key: set between
+  int history_constraints;          /* 1: the histories get the residuals of the two Einstein equations the modes
+                                       do not impose and the residuals their system predicts (perturbations_mode.c,
+                                       einstein_residuals); no input key: set between
                                        cosmology_read and cosmology_compute by test/test_vfdm_gw_bianchi.c */
   int gw;                           /* 1: this instance computes the sourced waves (output = gw): set by the
                                        driver for the main run only, not for the private runs copied from

@@ -39,6 +39,8 @@ struct gw_spectrum {
  * neglected O(Omega_A^2) terms change H by about -17 Omega_A (measured slope 0.968 at Omega_A = 0.0019),
  * 10 % at this share. */
 #define GW_OMEGA_A_RELIABLE 0.006
+/* Room for every note spectra_gw_note writes (its callers' buffers) */
+enum { GW_NOTE_SIZE = 2048 };
 
 /* Before its cut-off the field's oscillation makes the source swing at 2 m a with ~300x the smooth source's size,
  * which the wave feels once k tau is not small: the result then follows how well the scalar mode tracks the

@@ -16,7 +16,7 @@
 #include "perturbations_mode.h"
 #include "photon_baryon.h"
 
-enum { PT_N_CONSTRAINT_COLS = 5 }; /* einstein_residuals */
+enum { PT_N_CONSTRAINT_COLS = 7 }; /* einstein_residuals */
 
 struct pt_mode_workspace {
   const struct perturbations *pt;
@@ -348,14 +348,32 @@ static void source_row(struct pt_mode_workspace *w, const double *y, double g, d
  *   (k^2 alpha)' = -2 conf_H k^2 alpha + k^2 eta - (9/2) a^2 (rho+p) sigma,
  * the left sides being the derivatives of h'(tau, y(tau)) and k^2 alpha(tau, y(tau)) along the solution: central
  * differences along the tangent (1, y'(tau)) from the equations, so that neither the solver's error nor its
- * interpolation enters (truncation O(eps^2), eps = 1e-4 of the fastest time scale; one-sided at today). In a Bianchi I background the code's
- * equations are the VFDM paper's truncation at first order in the shear, and the residuals measure what that
- * truncation leaves (doc/vfdm-gravitational-waves.md). Columns: each residual and its equation's largest term,
- * and which approximations are on (1 tight coupling, 2 massless neutrinos' fluid, 4 radiation streaming, 8 a
- * species' own, 16 a species' early one: they need not conserve energy and momentum).
+ * interpolation enters (truncation O(eps^2), eps = 1e-4 of the fastest time scale; one-sided at today).
+ * In a Bianchi I background the mode's system is the VFDM paper's: its 0i equation has the shear term
+ * (3/2) sigma_par eta in eta', and the species that makes the shear conserves its energy and momentum with its
+ * background anisotropic stress Pi (delta rho' gains -(1/2)(h' + 6 eta') Pi c, c = cos^2 gamma_k - 1/3, and its
+ * momentum -3 k^2 eta Pi c; Pi c = (sigma_par' + 2 conf_H sigma_par)/(3 a^2) by the background's shear equation).
+ * The same steps as in FRW then give (doc/vfdm-gravitational-waves.md, "The Bianchi identity on the solutions")
+ *   trace residual = [3 k^2 sigma_par eta - (1/2)(sigma_par' + 2 conf_H sigma_par)(h' + 6 eta')] / conf_H,
+ *   traceless residual = (9/2) sigma_par eta' + trace residual / 2,
+ * up to O(sigma^2) (the shear's energy in conf_H^2): the columns *_predicted, zero in FRW.
+ * Columns: each residual, its equation's largest term, the residual the system predicts, and which
+ * approximations are on (1 tight coupling, 2 massless neutrinos' fluid, 4 radiation streaming, 8 a species'
+ * own, 16 a species' early one: they need not conserve energy and momentum).
  * Leaves w->m at (tau, y). */
-static const char *const constraint_col_name[PT_N_CONSTRAINT_COLS] = {"trace_residual", "trace_scale",
-                                                                      "par_residual", "par_scale", "approx_on"};
+static const char *const constraint_col_name[PT_N_CONSTRAINT_COLS] = {
+    "trace_residual", "trace_scale", "par_residual", "par_scale", "trace_predicted", "par_predicted", "approx_on"};
+
+/* sigma_par = k^ sigma k^ of the background shear at the mode's time: (3/2)(cos^2 gamma_k - 1/3) sigma_A, 0 in FRW */
+static double shear_par(const struct pt_mode_workspace *w) {
+  const struct background *ba = w->ba;
+  const struct pt_mode *m = &w->m;
+  double sigma_A = 0;
+  for (int s = 0; s < ba->n_species; s++)
+    if (ba->type[s]->metric_shear != NULL)
+      sigma_A += ba->type[s]->metric_shear(ba->data[s], ba, &m->bg, m->bg.var + ba->var_offset[s]);
+  return 1.5 * (m->cos_gamma * m->cos_gamma - 1. / 3.) * sigma_A;
+}
 
 static int einstein_residuals(struct pt_mode_workspace *w, const double *y, double *out, vf_err *err) {
   struct pt_mode *m = &w->m;
@@ -373,17 +391,17 @@ static int einstein_residuals(struct pt_mode_workspace *w, const double *y, doub
   struct pt_fluid tot;
   metric(w, y, &tot);
   const struct pt_metric mt = m->mt;
-  const double H = m->bg.conf_H, a2 = m->bg.a * m->bg.a, k2 = m->k2;
+  const double H = m->bg.conf_H, a2 = m->bg.a * m->bg.a, k2 = m->k2, sp = shear_par(w);
   /* central, or one-sided of the same order at the table's end (today) */
   const double tau_max = exp(w->pt->table.x[w->pt->table.n - 1]);
   const int central = tau + eps <= tau_max;
   const double at[3] = {-1., central ? 0. : -2., central ? 1. : 0.};
   const double weight[3] = {-0.5, 0., 0.5}, weight_end[3] = {-2., 0.5, 1.5};
-  double hpp = 0, k2ap = 0;
+  double hpp = 0, k2ap = 0, spp = 0;
   for (int j = 0; j < 3; j++) {
     const double c = central ? weight[j] : weight_end[j];
     if (c == 0) continue;
-    double hp = mt.h_prime, ka = mt.k2_alpha;
+    double hp = mt.h_prime, ka = mt.k2_alpha, s = sp;
     if (at[j] != 0) {
       for (int i = 0; i < n; i++) w->chk_y[i] = y[i] + at[j] * eps * w->chk_dy[i];
       VF_TRY(err, set_time(w, tau + at[j] * eps, err));
@@ -391,16 +409,20 @@ static int einstein_residuals(struct pt_mode_workspace *w, const double *y, doub
       metric(w, w->chk_y, &t);
       hp = m->mt.h_prime;
       ka = m->mt.k2_alpha;
+      s = shear_par(w);
     }
     hpp += c * hp / eps;
     k2ap += c * ka / eps;
+    spp += c * s / eps;
   }
   out[0] = hpp - mt.h_prime_prime;
   out[1] = fmax(fmax(fabs(hpp), 2. * fabs(H * mt.h_prime)), fmax(2. * k2 * fabs(mt.eta), 9. * a2 * fabs(tot.delta_p)));
   out[2] = k2ap - k2 * mt.alpha_prime;
   out[3] = fmax(fmax(fabs(k2ap), 2. * fabs(H * mt.k2_alpha)),
                 fmax(k2 * fabs(mt.eta), 4.5 * a2 * fabs(tot.rho_plus_p_shear)));
-  out[4] = (m->ap.tca ? 1 : 0) + (m->ap.ufa_ur ? 2 : 0) + (m->ap.rsa ? 4 : 0) + (m->ap.species ? 8 : 0) +
+  out[4] = (3. * k2 * sp * mt.eta - 0.5 * (spp + 2. * H * sp) * (mt.h_prime + 6. * mt.eta_prime)) / H;
+  out[5] = 4.5 * sp * mt.eta_prime + 0.5 * out[4];
+  out[6] = (m->ap.tca ? 1 : 0) + (m->ap.ufa_ur ? 2 : 0) + (m->ap.rsa ? 4 : 0) + (m->ap.species ? 8 : 0) +
            (m->ap.species_early ? 16 : 0);
   VF_TRY(err, set_time(w, tau, err));
   metric(w, y, &tot);

@@ -169,7 +169,7 @@ int spectra_gw_write(const struct gw_spectrum *gw, const char *path, int headers
   struct outfile out;
   VF_TRY(err, outfile_open(&out, path, err));
   if (headers) {
-    char note[2048];
+    char note[GW_NOTE_SIZE];
     spectra_gw_note(gw, note, sizeof note);
     fprintf(out.f, "# Gravitational waves sourced by the scalar modes through the vector field's Bianchi I background\n"
                    "# (first order in the perturbations and in sigma/H; + polarisation; doc/vfdm-gravitational-waves.md).\n"

@@ -213,7 +213,7 @@ int cosmology_compute(struct cosmology *c, vf_err *err) {
   VF_TRY(err, spectra_init(&c->sp, &c->ba, &c->pt, &c->pm, err));
   c->stage = STAGE_SPECTRA;
   VF_TRY(err, spectra_gw_init(&c->gw, &c->pt, &c->ba, &c->pm, err));
-  char gw_note[2048];
+  char gw_note[GW_NOTE_SIZE];
   spectra_gw_note(&c->gw, gw_note, sizeof gw_note);
   if (gw_note[0]) fprintf(stderr, "%s\n", gw_note);
   VF_TRY(err, epoch_derivative_init(&c->ed, &pt_template, &c->pt, &c->ba, &c->th, &c->pm, err));
