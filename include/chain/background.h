@@ -74,6 +74,9 @@ const double *background_mode_angles(const struct background *ba, int *n);
 int background_at_loga(const struct background *ba, double loga, struct bg_point *out, vf_err *err);
 int background_at_z(const struct background *ba, double z, struct bg_point *out, vf_err *err);
 int background_at_tau(const struct background *ba, double tau, struct bg_point *out, vf_err *err);
+/* The background metric shear sigma_A (1/Mpc, conformal time; sigma^i_j = (3/2) sigma_A (A^i A_j - delta^i_j/3)) at
+ * bg: the sum of the species' metric_shear, 0 when no species makes one (FRW). */
+double background_metric_shear(const struct background *ba, const struct bg_point *bg);
 /* sinn(chi): the comoving radius of a conformal distance chi, sin(sqrt(K) chi)/sqrt(K) for K > 0,
  * sinh for K < 0, chi when flat (angular-diameter distance = a sinn(chi), luminosity = sinn(chi)/a). */
 double background_sinn(const struct background *ba, double chi);

@@ -8,15 +8,6 @@
 #include "quad.h"
 #include "species.h"
 
-/* sigma_A of every species that has one, at bg */
-static double shear_at(const struct background *ba, const struct bg_point *bg) {
-  double sigma = 0;
-  for (int s = 0; s < ba->n_species; s++)
-    if (ba->type[s]->metric_shear != NULL)
-      sigma += ba->type[s]->metric_shear(ba->data[s], ba, bg, bg->var + ba->var_offset[s]);
-  return sigma;
-}
-
 int shear_quadrupole_init(struct shear_quadrupole *sq, const struct background *ba, const struct thermodynamics *th,
                           vf_err *err) {
   memset(sq, 0, sizeof *sq);
@@ -32,7 +23,7 @@ int shear_quadrupole_init(struct shear_quadrupole *sq, const struct background *
     for (int j = 0; j < 4; j++) {
       struct bg_point bg;
       VF_TRY(err, background_at_loga(ba, 0.5 * (lo + hi) + 0.5 * (hi - lo) * x4[j], &bg, err));
-      sum += 0.5 * (hi - lo) * w4[j] * shear_at(ba, &bg) / bg.conf_H;
+      sum += 0.5 * (hi - lo) * w4[j] * background_metric_shear(ba, &bg) / bg.conf_H;
     }
   }
   /* with scattering (header): from the top of the thermodynamics table */
@@ -49,7 +40,7 @@ int shear_quadrupole_init(struct shear_quadrupole *sq, const struct background *
       VF_TRY(err, background_at_loga(ba, loga, &bg, err));
       VF_TRY(err, thermodynamics_at_z_hint(th, fmin(expm1(-loga), th->z_max), &hint, &tp, err));
       /* the spline of e^-kappa dips below 0 where it is ~0 */
-      double e1 = fmax(tp.exp_m_kappa, 0.), e03 = pow(e1, 0.3), f = 0.5 * (hi - lo) * w4[j] * shear_at(ba, &bg) / bg.conf_H;
+      double e1 = fmax(tp.exp_m_kappa, 0.), e03 = pow(e1, 0.3), f = 0.5 * (hi - lo) * w4[j] * background_metric_shear(ba, &bg) / bg.conf_H;
       sum_T += f * (6. * e1 + e03) / 7.;
       sum_E += f * s6 / 7. * (e1 - e03);
     }
@@ -58,7 +49,7 @@ int shear_quadrupole_init(struct shear_quadrupole *sq, const struct background *
   sq->a20_E = sqrt(4. * VF_PI / 5.) * sum_E;
   struct bg_point today;
   VF_TRY(err, background_at_loga(ba, 0., &today, err));
-  sq->sigma_over_H_0 = shear_at(ba, &today) / today.conf_H;
+  sq->sigma_over_H_0 = background_metric_shear(ba, &today) / today.conf_H;
   sq->int_sigma_dtau = sum;
   sq->a20 = -sqrt(4. * VF_PI / 5.) * sum;
   return VF_OK;

@@ -359,6 +359,14 @@ void background_free(struct background *ba) {
   ba->loga = ba->col = ba->d2col = NULL;
 }
 
+double background_metric_shear(const struct background *ba, const struct bg_point *bg) {
+  double sigma = 0;
+  for (int s = 0; s < ba->n_species; s++)
+    if (ba->type[s]->metric_shear != NULL)
+      sigma += ba->type[s]->metric_shear(ba->data[s], ba, bg, bg->var + ba->var_offset[s]);
+  return sigma;
+}
+
 double background_sinn(const struct background *ba, double chi) {
   if (ba->sgnK == 0) return chi;
   double r = sqrt(fabs(ba->K));

@@ -366,13 +366,8 @@ static const char *const constraint_col_name[PT_N_CONSTRAINT_COLS] = {
 
 /* sigma_par = k^ sigma k^ of the background shear at the mode's time: (3/2)(cos^2 gamma_k - 1/3) sigma_A, 0 in FRW */
 static double shear_par(const struct pt_mode_workspace *w) {
-  const struct background *ba = w->ba;
   const struct pt_mode *m = &w->m;
-  double sigma_A = 0;
-  for (int s = 0; s < ba->n_species; s++)
-    if (ba->type[s]->metric_shear != NULL)
-      sigma_A += ba->type[s]->metric_shear(ba->data[s], ba, &m->bg, m->bg.var + ba->var_offset[s]);
-  return 1.5 * (m->cos_gamma * m->cos_gamma - 1. / 3.) * sigma_A;
+  return 1.5 * (m->cos_gamma * m->cos_gamma - 1. / 3.) * background_metric_shear(w->ba, &m->bg);
 }
 
 static int einstein_residuals(struct pt_mode_workspace *w, const double *y, double *out, vf_err *err) {

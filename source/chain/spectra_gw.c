@@ -18,11 +18,7 @@ static int omega_A_max(const struct background *ba, double *out, vf_err *err) {
     double loga = ba->loga_min + (ba->loga_max - ba->loga_min) * i / n;
     struct bg_point p;
     VF_TRY(err, background_at_loga(ba, loga, &p, err));
-    for (int s = 0; s < ba->n_species; s++) {
-      if (ba->type[s]->metric_shear == NULL) continue;
-      double sigma = ba->type[s]->metric_shear(ba->data[s], ba, &p, p.var + ba->var_offset[s]);
-      *out = fmax(*out, fabs(sigma) / (4. * p.conf_H));
-    }
+    *out = fmax(*out, fabs(background_metric_shear(ba, &p)) / (4. * p.conf_H));
   }
   return VF_OK;
 }
