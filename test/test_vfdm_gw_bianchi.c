@@ -14,8 +14,8 @@
  *   3. VFDM in Bianchi I with a live shear, 1e-26 eV before the oscillation (a = 1e-5 ... 1e-4), k = 0.001, 0.05,
  *      0.5/Mpc (outside and inside the horizon), gamma_k = 0, 0.7, pi/2: against FRW's equations the residual is of
  *      first order in the shear (up to 1e-2 at Omega_vf = 0.01, the same per unit shear at 0.0025); less the
- *      predicted one it is of second order (1.4e-5 at 0.01, 1.6e-6 at 0.0025: ratio 9 to 13 for a shear 4 times
- *      smaller) and below 1e-6 at Omega_vf = 0.001 (7.6e-7, the table's floor there);
+ *      predicted one it is of second order (1.9e-5 at 0.01, 1.6e-6 at 0.0025: x12 for a shear 4 times larger)
+ *      and below 1e-6 at Omega_vf = 0.001 (7.6e-7, the table's floor there);
  *   4. a heavy field (1e-18 eV, all the dark matter, gamma_k = 0 and pi/2, k = 0.05/Mpc) long past its oscillation:
  *      below 1e-6 again from a = 1e-6 on (4.9e-7 trace, 6.8e-7 traceless, at a = 1.1e-6), as the shear decays.
  * Through the field's oscillation and its cut-off (a ~ 4e-4 at 1e-26 eV) the field's approximations do not conserve
